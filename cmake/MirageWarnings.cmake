@@ -1,0 +1,18 @@
+# mirage_set_warnings(<target>): the project's warning set, -Werror when MIRAGE_WERROR is on.
+function(mirage_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion -Wnon-virtual-dtor)
+  if(MIRAGE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# mirage_library(<name> SOURCES ... DEPS ...): a module library with alias mirage::<name>.
+function(mirage_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(mirage_${name} STATIC ${ARG_SOURCES})
+  add_library(mirage::${name} ALIAS mirage_${name})
+  target_include_directories(mirage_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(mirage_${name} PUBLIC ${ARG_DEPS})
+  mirage_set_warnings(mirage_${name})
+endfunction()

@@ -1,0 +1,40 @@
+# The core: everything that thinks. No gRPC and no protobuf anywhere in it.
+
+mirage_library(common
+  SOURCES
+    common/atomic_file.cc
+    common/crc32c.cc
+  DEPS absl::status absl::statusor absl::strings)
+
+mirage_library(geometry
+  SOURCES
+    geometry/beam_fan.cc
+    geometry/footprint.cc
+    geometry/lidar_spec.cc
+    geometry/pose.cc
+    geometry/ray_cast.cc
+  DEPS mirage::common)
+
+mirage_library(robot
+  SOURCES
+    robot/unicycle.cc
+  DEPS mirage::geometry)
+
+mirage_library(data
+  SOURCES
+    data/container_file.cc
+    data/exploration.cc
+    data/run_file.cc
+    data/sample_file.cc
+  DEPS mirage::robot)
+
+mirage_library(hallucination
+  SOURCES
+    hallucination/hallucination_config.cc
+    hallucination/hallucinator.cc
+    hallucination/minimal_set.cc
+    hallucination/plan_window.cc
+    hallucination/range_sampler.cc
+    hallucination/sample_builder.cc
+    hallucination/swept_footprint.cc
+  DEPS mirage::data Threads::Threads)

@@ -1,0 +1,50 @@
+#include "core/geometry/lidar_spec.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace mirage::geometry {
+
+bool LidarSpec::IsMirrorSymmetric(double tolerance) const {
+  return std::abs(angle_min + AngleMax()) <= tolerance && std::abs(mount.y) <= tolerance &&
+         std::abs(mount.yaw) <= tolerance;
+}
+
+absl::Status LidarSpec::Validate() const {
+  if (beams < 1 || beams > 100000) {
+    return absl::InvalidArgumentError(absl::StrCat("lidar beams must be in [1, 100000], got ",
+                                                   beams));
+  }
+  if (!std::isfinite(angle_min) || !std::isfinite(angle_increment) ||
+      !(angle_increment > 0.0 || beams == 1)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "lidar angles must be finite with a positive increment, got angle_min ", angle_min,
+        " angle_increment ", angle_increment));
+  }
+  if (angle_increment * (beams - 1) > 2.0 * M_PI + 1e-9) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("lidar beams cover ", angle_increment * (beams - 1), " rad, over 2 pi"));
+  }
+  if (!(std::isfinite(range_min) && std::isfinite(range_max) && range_min >= 0.0 &&
+        range_max > range_min)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "lidar ranges need 0 <= range_min < range_max, got ", range_min, " .. ", range_max));
+  }
+  if (!std::isfinite(mount.x) || !std::isfinite(mount.y) || !std::isfinite(mount.yaw)) {
+    return absl::InvalidArgumentError("lidar mount pose must be finite");
+  }
+  return absl::OkStatus();
+}
+
+LidarSpec LidarSpec::Ust10lx(double range_max) {
+  LidarSpec spec;
+  spec.beams = 720;
+  spec.angle_min = -2.35619449;
+  spec.angle_increment = 2.0 * 2.35619449 / 719.0;
+  spec.range_min = 0.0;
+  spec.range_max = range_max;
+  return spec;
+}
+
+}  // namespace mirage::geometry

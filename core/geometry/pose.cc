@@ -1,0 +1,36 @@
+#include "core/geometry/pose.h"
+
+namespace mirage::geometry {
+
+double NormalizeAngle(double a) {
+  a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
+  return a <= -M_PI ? a + 2.0 * M_PI : a;
+}
+
+Vec2 Pose2::Rotate(Vec2 d) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * d.x - s * d.y, s * d.x + c * d.y};
+}
+
+Vec2 Pose2::Transform(Vec2 p) const {
+  const Vec2 r = Rotate(p);
+  return {r.x + x, r.y + y};
+}
+
+Vec2 Pose2::InverseTransform(Vec2 p) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double dx = p.x - x, dy = p.y - y;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+Pose2 Pose2::Compose(const Pose2& other) const {
+  const Vec2 p = Transform(other.Position());
+  return {p.x, p.y, NormalizeAngle(yaw + other.yaw)};
+}
+
+Pose2 Pose2::Inverse() const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {-(c * x + s * y), s * x - c * y, NormalizeAngle(-yaw)};
+}
+
+}  // namespace mirage::geometry

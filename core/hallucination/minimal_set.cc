@@ -1,0 +1,125 @@
+#include "core/hallucination/minimal_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "core/geometry/ray_cast.h"
+
+namespace mirage::hallucination {
+namespace {
+
+using geometry::Circle;
+using geometry::OrientedBox;
+using geometry::Segment;
+using geometry::Vec2;
+
+constexpr double kMinPieceLength = 1e-4;  // metres; shorter wall pieces are dropped
+
+// Appends the parts of 'wall' outside every box of the swept footprint.
+void AppendOutside(const Segment& wall, const SweptFootprint& swept, std::vector<Segment>* out) {
+  const Vec2 d = wall.b - wall.a;
+  const double length = d.Norm();
+  if (length < kMinPieceLength) return;
+  const geometry::Ray line{wall.a, d * (1.0 / length)};
+  std::vector<std::pair<double, double>> inside;
+  for (const OrientedBox& box : swept.boxes()) {
+    if (PointSegmentDistance(box.centre, wall) > box.BoundingRadius()) continue;
+    double t_in, t_out;
+    if (!geometry::LineBoxInterval(line, box, &t_in, &t_out)) continue;
+    t_in = std::max(t_in, 0.0);
+    t_out = std::min(t_out, length);
+    if (t_in < t_out) inside.emplace_back(t_in, t_out);
+  }
+  std::sort(inside.begin(), inside.end());
+  double from = 0.0;
+  auto emit = [&](double to) {
+    if (to - from >= kMinPieceLength) out->push_back({line.origin + line.direction * from,
+                                                      line.origin + line.direction * to});
+  };
+  for (const auto& [t_in, t_out] : inside) {
+    if (t_in > from) emit(t_in);
+    from = std::max(from, t_out);
+  }
+  if (from < length) emit(length);
+}
+
+}  // namespace
+
+absl::Status MinimalConfig::Validate() const {
+  if (!(triple_half_span_m > 0.0 && triple_stride_m > 0.0 && straight_tolerance_m >= 0.0 &&
+        point_radius_m > 0.0 && std::isfinite(triple_half_span_m) &&
+        std::isfinite(triple_stride_m) && std::isfinite(straight_tolerance_m) &&
+        std::isfinite(point_radius_m))) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "minimal set needs positive triple_half_span_m, triple_stride_m, point_radius_m and "
+        "straight_tolerance_m >= 0, got ",
+        triple_half_span_m, ", ", triple_stride_m, ", ", point_radius_m, ", ",
+        straight_tolerance_m));
+  }
+  return absl::OkStatus();
+}
+
+MinimalSet BuildMinimalSet(const Plan& plan, const SweptFootprint& swept, double half_width,
+                           const MinimalConfig& config) {
+  MinimalSet set;
+  const double length = plan.Length();
+  const double span = std::min(config.triple_half_span_m, 0.5 * length);
+  if (span < config.triple_stride_m) return set;
+  for (double s = span; s <= length - span + 1e-9; s += config.triple_stride_m) {
+    const Vec2 cc = plan.PositionAt(s - span);
+    const Vec2 cm = plan.PositionAt(s);
+    const Vec2 cg = plan.PositionAt(s + span);
+    const Vec2 chord = cg - cc;
+    const double chord_length = chord.Norm();
+    if (chord_length < 1e-9) continue;  // a closed loop has no chord to mirror across
+    const Vec2 normal{-chord.y / chord_length, chord.x / chord_length};
+    const double offset = (cm - cc).Dot(normal);  // signed distance of c_m from the chord
+    if (std::abs(offset) <= config.straight_tolerance_m) continue;
+    const Vec2 cm_mirror = cm - normal * (2.0 * offset);
+    const Vec2 inward = normal * (offset > 0.0 ? -1.0 : 1.0);  // from c_m towards c_m'
+    const double gap = 2.0 * std::abs(offset);
+    if (gap > 2.0 * half_width) {
+      AppendOutside({cm + inward * half_width, cm_mirror - inward * half_width}, swept,
+                    &set.walls);
+    } else {
+      const Circle point{cm + inward * (half_width + config.point_radius_m),
+                         config.point_radius_m};
+      if (swept.Distance(point.centre) >= point.radius - 1e-9) set.points.push_back(point);
+    }
+  }
+  return set;
+}
+
+void CastMinimalSet(const geometry::BeamFan& fan, const MinimalSet& set, float* hits) {
+  double lo, hi;
+  for (const Segment& wall : set.walls) {
+    auto visit = [&](int first, int last) {
+      for (int i = first; i <= last; ++i) {
+        const double t = geometry::RayCast(fan.BeamRay(i), wall);
+        if (t < hits[i]) hits[i] = static_cast<float>(t);
+      }
+    };
+    if (fan.SegmentSector(wall, &lo, &hi)) {
+      fan.ForBeamsInSector(lo, hi, visit);
+    } else {
+      visit(0, fan.beams() - 1);
+    }
+  }
+  for (const Circle& point : set.points) {
+    auto visit = [&](int first, int last) {
+      for (int i = first; i <= last; ++i) {
+        const double t = geometry::RayCast(fan.BeamRay(i), point);
+        if (t < hits[i]) hits[i] = static_cast<float>(t);
+      }
+    };
+    if (fan.CircleSector(point, &lo, &hi)) {
+      fan.ForBeamsInSector(lo, hi, visit);
+    } else {
+      visit(0, fan.beams() - 1);
+    }
+  }
+}
+
+}  // namespace mirage::hallucination
