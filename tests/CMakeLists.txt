@@ -1,1 +1,50 @@
+include(GoogleTest)
 
+# Shared fixtures and helpers for every test (tests/support/).
+add_library(mirage_test_support STATIC
+  support/cspace_search.cc
+  support/test_plans.cc)
+add_library(mirage::test_support ALIAS mirage_test_support)
+target_include_directories(mirage_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mirage_test_support PUBLIC mirage::hallucination GTest::gtest)
+mirage_set_warnings(mirage_test_support)
+
+# mirage_test(<name> <source> DEPS ...): one gtest binary, its tests registered with CTest.
+function(mirage_test name source)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} mirage::test_support GTest::gtest_main
+                                        GTest::gmock)
+  mirage_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "MIRAGE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+mirage_test(rng_test core/common/rng_test.cc DEPS mirage::common)
+mirage_test(crc32c_test core/common/crc32c_test.cc DEPS mirage::common)
+mirage_test(atomic_file_test core/common/atomic_file_test.cc DEPS mirage::common)
+mirage_test(pose_test core/geometry/pose_test.cc DEPS mirage::geometry)
+mirage_test(ray_cast_test core/geometry/ray_cast_test.cc DEPS mirage::geometry)
+mirage_test(beam_fan_test core/geometry/beam_fan_test.cc DEPS mirage::geometry)
+mirage_test(lidar_spec_test core/geometry/lidar_spec_test.cc DEPS mirage::geometry)
+mirage_test(unicycle_test core/robot/unicycle_test.cc DEPS mirage::robot)
+mirage_test(exploration_test core/data/exploration_test.cc DEPS mirage::data)
+mirage_test(container_file_test core/data/container_file_test.cc DEPS mirage::data)
+mirage_test(run_file_test core/data/run_file_test.cc DEPS mirage::data)
+mirage_test(sample_file_test core/data/sample_file_test.cc DEPS mirage::data)
+mirage_test(plan_window_test core/hallucination/plan_window_test.cc DEPS mirage::hallucination)
+mirage_test(swept_footprint_test core/hallucination/swept_footprint_test.cc
+            DEPS mirage::hallucination)
+mirage_test(minimal_set_test core/hallucination/minimal_set_test.cc DEPS mirage::hallucination)
+mirage_test(range_sampler_test core/hallucination/range_sampler_test.cc
+            DEPS mirage::hallucination)
+mirage_test(optimality_test core/hallucination/optimality_test.cc DEPS mirage::hallucination)
+mirage_test(sample_builder_test core/hallucination/sample_builder_test.cc
+            DEPS mirage::hallucination)
+mirage_test(pipeline_config_test proto/pipeline_config_test.cc DEPS mirage::proto_convert)
+mirage_test(scene_renderer_test client/scene_renderer_test.cc DEPS mirage::render)
+
+# End-to-end: the real `mirage` binary, run as a user would.
+add_test(NAME cli_end_to_end
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/cli_end_to_end_test.sh $<TARGET_FILE:mirage>)
+set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)
