@@ -1,0 +1,14 @@
+# Generated protobuf code and the proto <-> core conversions (the only place that knows both).
+
+add_library(mirage_proto STATIC mirage/config/v1/pipeline.proto)
+add_library(mirage::proto ALIAS mirage_proto)
+protobuf_generate(TARGET mirage_proto LANGUAGE cpp
+                  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(mirage_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(mirage_proto PUBLIC protobuf::libprotobuf)
+
+mirage_library(proto_convert
+  SOURCES
+    convert/pipeline_config.cc
+  DEPS mirage::proto mirage::hallucination)
