@@ -1,5 +1,27 @@
 # Pictures of hallucinated samples (Cairo): used by `mirage render`.
 mirage_library(render
   SOURCES
+    render/canvas.cc
+    render/legend.cc
+    render/panel_layout.cc
+    render/panel_painter.cc
+    render/plot_frame.cc
+    render/scene_layers.cc
     render/scene_renderer.cc
+    render/view_transform.cc
   DEPS mirage::hallucination PkgConfig::CAIRO)
+
+# The `mirage` command line.
+mirage_library(commands
+  SOURCES
+    commands/collect_command.cc
+    commands/common_options.cc
+    commands/hallucinate_command.cc
+    commands/inspect_command.cc
+    commands/progress.cc
+    commands/render_command.cc
+  DEPS mirage::render mirage::proto_convert CLI11::CLI11)
+
+add_executable(mirage mirage_main.cc)
+target_link_libraries(mirage PRIVATE mirage::commands)
+mirage_set_warnings(mirage)

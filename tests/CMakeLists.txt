@@ -3,6 +3,7 @@ include(GoogleTest)
 # Shared fixtures and helpers for every test (tests/support/).
 add_library(mirage_test_support STATIC
   support/cspace_search.cc
+  support/swept_hulls.cc
   support/test_plans.cc)
 add_library(mirage::test_support ALIAS mirage_test_support)
 target_include_directories(mirage_test_support PUBLIC ${PROJECT_SOURCE_DIR})

@@ -16,13 +16,13 @@ namespace mirage::render {
 // One hallucinated sample to draw, everything in the robot frame at c_t.
 struct HallucinationPanel {
   data::Technique technique = data::Technique::kMostConstrained;
-  geometry::LidarSpec lidar;       // range_max is the clip range
+  geometry::LidarSpec lidar;  // range_max is the clip range
   geometry::Footprint footprint;
   hallucination::Plan plan;
-  hallucination::HallucinatedScan scan;            // swept footprint, exits, minimal set, max
-  std::vector<std::vector<float>> sampled_scans;   // minimal technique: augmented scans
-  geometry::Vec2 local_goal;                       // unit vector, robot frame
-  std::string caption;                             // e.g. "sample 120 of d0.4 (t = 4.80 s)"
+  hallucination::HallucinatedScan scan;           // swept footprint, exits, minimal set, max
+  std::vector<std::vector<float>> sampled_scans;  // minimal technique: augmented scans
+  geometry::Vec2 local_goal;                      // unit vector, robot frame
+  std::string caption;                            // e.g. "sample 120 of d0.4 (t = 4.80 s)"
 };
 
 // Picture settings. The image holds the panels side by side, each panel_px square.

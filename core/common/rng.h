@@ -35,8 +35,9 @@ class Rng {
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
   // Uniform integer in [lo, hi] (inclusive); requires lo <= hi.
   int64_t UniformInt(int64_t lo, int64_t hi) {
-    const uint64_t span = static_cast<uint64_t>(hi - lo) + 1;
-    return lo + static_cast<int64_t>(span == 0 ? Next() : Next() % span);
+    // Unsigned (wrapping) arithmetic: hi - lo overflows int64 for spans over 2^63.
+    const uint64_t span = static_cast<uint64_t>(hi) - static_cast<uint64_t>(lo) + 1;
+    return static_cast<int64_t>(static_cast<uint64_t>(lo) + (span == 0 ? Next() : Next() % span));
   }
   // True with probability p.
   bool Bernoulli(double p) { return Uniform() < p; }

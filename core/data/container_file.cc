@@ -43,8 +43,7 @@ std::string EncodeContainer(FileKind kind, absl::string_view payload) {
   return std::move(w.bytes());
 }
 
-absl::StatusOr<absl::string_view> DecodeContainer(absl::string_view name, absl::string_view bytes,
-                                                 FileKind expected) {
+absl::StatusOr<FileKind> DetectContainerKind(absl::string_view name, absl::string_view bytes) {
   if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     if (bytes.size() < sizeof(kMagic) && bytes == absl::string_view(kMagic, bytes.size())) {
       return absl::DataLossError(absl::StrCat(name, ": truncated: ", bytes.size(),
@@ -69,10 +68,22 @@ absl::StatusOr<absl::string_view> DecodeContainer(absl::string_view name, absl::
                                                    kContainerVersion, ")"));
   }
   const auto kind = static_cast<FileKind>(Load<uint32_t>(h + 12));
-  if (kind != expected) {
-    return absl::InvalidArgumentError(absl::StrCat(name, ": holds ", FileKindName(kind),
+  if (kind != FileKind::kRecordedRun && kind != FileKind::kTrainingSamples) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(name, ": unknown file kind ", static_cast<uint32_t>(kind)));
+  }
+  return kind;
+}
+
+absl::StatusOr<absl::string_view> DecodeContainer(absl::string_view name, absl::string_view bytes,
+                                                  FileKind expected) {
+  absl::StatusOr<FileKind> kind = DetectContainerKind(name, bytes);
+  if (!kind.ok()) return kind.status();
+  if (*kind != expected) {
+    return absl::InvalidArgumentError(absl::StrCat(name, ": holds ", FileKindName(*kind),
                                                    ", expected ", FileKindName(expected)));
   }
+  const char* h = bytes.data();
   const auto size = Load<uint64_t>(h + 16);
   const size_t have = bytes.size() - kContainerHeaderSize;
   if (size != have) {

@@ -38,6 +38,10 @@ std::string EncodeContainer(FileKind kind, absl::string_view payload);
 absl::StatusOr<absl::string_view> DecodeContainer(absl::string_view name, absl::string_view bytes,
                                                  FileKind expected);
 
+// The kind a file claims in its header (magic, header checksum and version checked; the
+// payload is not). For tools that accept any Mirage data file.
+absl::StatusOr<FileKind> DetectContainerKind(absl::string_view name, absl::string_view bytes);
+
 // Encodes and writes atomically (temp file + rename).
 absl::Status WriteContainerFile(const std::string& path, FileKind kind, absl::string_view payload);
 

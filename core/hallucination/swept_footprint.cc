@@ -73,11 +73,23 @@ void SweptFootprintCaster::Cast(const SweptFootprint& swept, BeamExits* out) {
   const auto range_max = static_cast<float>(fan_.spec().range_max);
   reach_.assign(n, 0.0f);
   pending_.clear();
+  last_box_.assign(n, -2);
+  last_in_.resize(n);
+  last_out_.resize(n);
   const double* cx = fan_.cos();
   const double* sy = fan_.sin();
   const Vec2 origin = fan_.origin();
 
-  for (const OrientedBox& box : swept.boxes()) {
+  auto add = [&](int i, float fin, float fout) {
+    if (fin <= reach_[i] + kTouch) {
+      reach_[i] = std::max(reach_[i], fout);
+    } else if (fin < range_max) {
+      pending_.push_back({i, fin, fout});
+    }
+  };
+  const std::vector<OrientedBox>& boxes = swept.boxes();
+  for (int k = 0; k < static_cast<int>(boxes.size()); ++k) {
+    const OrientedBox& box = boxes[k];
     const Vec2 lo = box.ToLocal(origin);
     // Beyond range_max a box cannot change any result.
     if (lo.Norm() - box.BoundingRadius() > range_max) continue;
@@ -90,11 +102,13 @@ void SweptFootprintCaster::Cast(const SweptFootprint& swept, BeamExits* out) {
         if (!SlabInterval(lo, dx, dy, box.half_length, box.half_width, &t_in, &t_out)) continue;
         if (t_out < 0.0) continue;
         const auto fin = static_cast<float>(t_in), fout = static_cast<float>(t_out);
-        if (fin <= reach_[i] + kTouch) {
-          reach_[i] = std::max(reach_[i], fout);
-        } else if (fin < range_max) {
-          pending_.push_back({i, fin, fout});
+        add(i, fin, fout);
+        if (last_box_[i] == k - 1) {  // Bridge the gap to the previous placement.
+          add(i, std::min(fin, last_in_[i]), std::max(fout, last_out_[i]));
         }
+        last_box_[i] = k;
+        last_in_[i] = fin;
+        last_out_[i] = fout;
       }
     };
     double a, b;

@@ -40,7 +40,10 @@ struct BeamExits {
 
 // Casts every beam of a LiDAR from its mount (robot frame) against a swept footprint, exactly:
 // each footprint box gives each beam a closed interval, and the exit is the end of the
-// connected run of intervals that contains the sensor. Holds scratch memory; reuse one
+// connected run of intervals that contains the sensor. The continuous sweep between two
+// successive placements is their convex hull (to within the sagitta of the small turn between
+// them), so a beam that crosses both also covers the gap between their intervals; this closes
+// the notches that discrete placements leave at the outer edge of a turn. Holds scratch memory; reuse one
 // instance per thread.
 class SweptFootprintCaster {
  public:
@@ -58,6 +61,9 @@ class SweptFootprintCaster {
   geometry::BeamFan fan_;
   std::vector<float> reach_;
   std::vector<Pending> pending_;
+  // Per beam: the last box that the beam crossed, and that crossing's interval.
+  std::vector<int> last_box_;
+  std::vector<float> last_in_, last_out_;
 };
 
 }  // namespace mirage::hallucination
