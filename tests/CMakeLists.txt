@@ -16,9 +16,9 @@ function(mirage_test name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} mirage::test_support GTest::gtest_main
                                         GTest::gmock)
+  target_compile_definitions(${name} PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mirage_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "MIRAGE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 mirage_test(rng_test core/common/rng_test.cc DEPS mirage::common)

@@ -41,7 +41,7 @@ std::string HallucinationConfig::Describe() const {
   return absl::StrFormat(
       "technique=%s lidar=%d beams [%g, +%g x i] range %g..%g mount (%g,%g,%g) "
       "footprint=%gx%g pad %g offset %g plan horizon %gs/%gm spacing %gm/%grad "
-      "minimal span %gm stride %gm straight %gm point %gm "
+      "minimal span %gm stride %gm straight %gm point %gm multiscale %d "
       "sampler runs %d..%d free %g clearance %gs cone %grad "
       "stride=%d scans=%d flip=%d goal=%gm",
       data::TechniqueName(technique), lidar.beams, lidar.angle_min, lidar.angle_increment,
@@ -49,7 +49,7 @@ std::string HallucinationConfig::Describe() const {
       footprint.length, footprint.width, footprint.padding, footprint.centre_offset_x,
       plan.horizon_s, plan.horizon_length_m, plan.pose_spacing_m, plan.yaw_spacing_rad,
       minimal.triple_half_span_m, minimal.triple_stride_m, minimal.straight_tolerance_m,
-      minimal.point_radius_m, sampler.min_run_beams, sampler.max_run_beams,
+      minimal.point_radius_m, minimal.multiscale ? 1 : 0, sampler.min_run_beams, sampler.max_run_beams,
       sampler.free_probability, sampler.clearance_time_s, sampler.clearance_cone_rad,
       sample_stride, scans_per_sample, flip ? 1 : 0, local_goal_distance_m);
 }

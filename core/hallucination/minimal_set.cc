@@ -61,33 +61,56 @@ absl::Status MinimalConfig::Validate() const {
   return absl::OkStatus();
 }
 
-MinimalSet BuildMinimalSet(const Plan& plan, const SweptFootprint& swept, double half_width,
-                           const MinimalConfig& config) {
-  MinimalSet set;
-  const double length = plan.Length();
-  const double span = std::min(config.triple_half_span_m, 0.5 * length);
-  if (span < config.triple_stride_m) return set;
-  for (double s = span; s <= length - span + 1e-9; s += config.triple_stride_m) {
-    const Vec2 cc = plan.PositionAt(s - span);
-    const Vec2 cm = plan.PositionAt(s);
-    const Vec2 cg = plan.PositionAt(s + span);
-    const Vec2 chord = cg - cc;
-    const double chord_length = chord.Norm();
-    if (chord_length < 1e-9) continue;  // a closed loop has no chord to mirror across
-    const Vec2 normal{-chord.y / chord_length, chord.x / chord_length};
+namespace {
+
+// Adds the walls (and, when 'points', the degenerate points) for the chord from path length
+// 'from' to 'to', with c_m every 'stride' strictly between them.
+void AddChord(const Plan& plan, const SweptFootprint& swept, double half_width,
+              const MinimalConfig& config, double from, double to, bool points, MinimalSet* set) {
+  const Vec2 cc = plan.PositionAt(from);
+  const Vec2 cg = plan.PositionAt(to);
+  const Vec2 chord = cg - cc;
+  const double chord_length = chord.Norm();
+  if (chord_length < 1e-9) return;  // a closed loop has no chord to mirror across
+  const Vec2 normal{-chord.y / chord_length, chord.x / chord_length};
+  const int steps = static_cast<int>(std::floor((to - from) / config.triple_stride_m + 1e-9));
+  for (int k = 1; k < steps; ++k) {
+    const Vec2 cm = plan.PositionAt(from + k * config.triple_stride_m);
     const double offset = (cm - cc).Dot(normal);  // signed distance of c_m from the chord
     if (std::abs(offset) <= config.straight_tolerance_m) continue;
     const Vec2 cm_mirror = cm - normal * (2.0 * offset);
     const Vec2 inward = normal * (offset > 0.0 ? -1.0 : 1.0);  // from c_m towards c_m'
-    const double gap = 2.0 * std::abs(offset);
-    if (gap > 2.0 * half_width) {
+    if (2.0 * std::abs(offset) > 2.0 * half_width) {
       AppendOutside({cm + inward * half_width, cm_mirror - inward * half_width}, swept,
-                    &set.walls);
-    } else {
+                    &set->walls);
+    } else if (points) {
       const Circle point{cm + inward * (half_width + config.point_radius_m),
                          config.point_radius_m};
-      if (swept.Distance(point.centre) >= point.radius - 1e-9) set.points.push_back(point);
+      if (swept.Distance(point.centre) >= point.radius - 1e-9) set->points.push_back(point);
     }
+  }
+}
+
+}  // namespace
+
+MinimalSet BuildMinimalSet(const Plan& plan, const SweptFootprint& swept, double half_width,
+                           const MinimalConfig& config) {
+  MinimalSet set;
+  const double length = plan.Length();
+  if (length < 2.0 * config.triple_stride_m) return set;
+  for (double span = 2.0 * config.triple_half_span_m;; span *= 2.0) {
+    const bool smallest = span == 2.0 * config.triple_half_span_m;
+    const bool whole = span >= length;
+    if (whole) span = length;
+    // Windows overlap by half; the last one ends at the plan's end.
+    const double step = 0.5 * span;
+    for (double from = 0.0;; from += step) {
+      const bool last = from + span >= length - 1e-9;
+      if (last) from = length - span;
+      AddChord(plan, swept, half_width, config, from, from + span, smallest, &set);
+      if (last) break;
+    }
+    if (whole || !config.multiscale) break;
   }
   return set;
 }

@@ -12,17 +12,22 @@
 namespace mirage::hallucination {
 
 // The representative minimal obstacle set of HLSD (docs/hallucination.md has the reading).
-// Triples (c_c, c_m, c_g) slide along the plan: c_m every triple_stride_m of path length, c_c
-// and c_g triple_half_span_m before and after it. For each, c_m' is the mirror of c_m across
-// the chord c_c-c_g; a wall from the inner edge of the body at c_m towards c_m' blocks every
-// way shorter than the curve. Where c_m is within straight_tolerance_m of the chord the plan is
-// straight and needs no obstacle; where c_m' is within the robot's width of c_m the wall
-// degenerates to one obstacle point (a disc of point_radius_m) touching the inner side.
+// A triple is (c_c, c_m, c_g) on the plan; c_m' is the mirror of c_m across the chord c_c-c_g;
+// a wall from the inner edge of the body at c_m to the robot's width short of c_m' blocks the
+// chord, and the mirrored way round is exactly as long as the plan. For one chord, walls from
+// every c_m between its ends (every triple_stride_m of path length) fill the lens between the
+// plan and its mirror. Chords span windows of the plan of 2 * triple_half_span_m; with
+// 'multiscale' also windows twice, four times ... as long, up to the whole plan (windows of
+// one size overlap by half), so that no shortcut between any two configurations of the plan
+// stays open. Where c_m is within straight_tolerance_m of the chord the plan is straight there
+// and needs nothing; where c_m' is within the robot's width of c_m (smallest windows only) the
+// wall degenerates to one obstacle point (a disc of point_radius_m) touching the inner side.
 struct MinimalConfig {
-  double triple_half_span_m = 0.5;
+  double triple_half_span_m = 0.25;
   double triple_stride_m = 0.05;
   double straight_tolerance_m = 0.005;
   double point_radius_m = 0.02;
+  bool multiscale = true;
 
   absl::Status Validate() const;
 };

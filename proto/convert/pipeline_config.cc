@@ -77,6 +77,7 @@ void ApplyHallucination(const pb::HallucinationConfig& m, hallucination::Halluci
   MIRAGE_APPLY(n, triple_stride_m, h->minimal.triple_stride_m);
   MIRAGE_APPLY(n, straight_tolerance_m, h->minimal.straight_tolerance_m);
   MIRAGE_APPLY(n, point_radius_m, h->minimal.point_radius_m);
+  MIRAGE_APPLY(n, multiscale, h->minimal.multiscale);
   const pb::SamplerConfig& s = m.sampler();
   MIRAGE_APPLY(s, min_run_beams, h->sampler.min_run_beams);
   MIRAGE_APPLY(s, max_run_beams, h->sampler.max_run_beams);

@@ -1,6 +1,5 @@
 #include "proto/convert/pipeline_config.h"
 
-#include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -85,10 +84,8 @@ TEST(PipelineConfigTest, MissingFileIsNotFound) {
 }
 
 TEST(PipelineConfigTest, TheShippedConfigParsesAndEqualsTheDefaults) {
-  const char* source = std::getenv("MIRAGE_SOURCE_DIR");
-  ASSERT_NE(source, nullptr);
-  absl::StatusOr<PipelineSettings> s =
-      LoadPipelineConfig(std::string(source) + "/config/pipeline.textproto", PipelineSettings{});
+  absl::StatusOr<PipelineSettings> s = LoadPipelineConfig(
+      std::string(MIRAGE_SOURCE_DIR) + "/config/pipeline.textproto", PipelineSettings{});
   ASSERT_TRUE(s.ok()) << s.status();
   const PipelineSettings d;
   EXPECT_EQ(s->hallucination.Describe(), d.hallucination.Describe());

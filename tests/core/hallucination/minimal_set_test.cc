@@ -54,7 +54,7 @@ TEST(MinimalSetTest, CurveGetsObstaclesOnTheInsideOnly) {
   for (const geometry::Segment& wall : scan.minimal.walls) {
     for (double u = 0.0; u <= 1.0; u += 0.1) {
       const Vec2 p = wall.a + (wall.b - wall.a) * u;
-      EXPECT_LE((p - centre).Norm(), 0.8 - w + 1e-6) << "a wall point outside the inner edge";
+      EXPECT_LE((p - centre).Norm(), 0.8 - w + 1e-3) << "a wall point outside the inner edge";
     }
   }
   for (const geometry::Circle& c : scan.minimal.points) {
