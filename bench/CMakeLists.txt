@@ -1,1 +1,10 @@
+# Google Benchmark binaries; run them all with scripts/bench.sh.
+function(mirage_benchmark name source)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  mirage_set_warnings(${name})
+endfunction()
 
+mirage_benchmark(ray_cast_bench ray_cast_bench.cc DEPS mirage::geometry)
+mirage_benchmark(hallucination_bench hallucination_bench.cc DEPS mirage::hallucination)

@@ -38,3 +38,6 @@ mirage_library(hallucination
     hallucination/sample_builder.cc
     hallucination/swept_footprint.cc
   DEPS mirage::data Threads::Threads)
+# The per-beam slab loops vectorise only when the compiler may ignore floating-point traps;
+# Mirage never enables FP exceptions, so this changes no result.
+target_compile_options(mirage_hallucination PRIVATE -fno-trapping-math)

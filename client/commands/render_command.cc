@@ -50,9 +50,8 @@ render::HallucinationPanel MakePanel(const hallucination::HallucinationConfig& c
     }
   }
   panel.caption = absl::StrFormat(
-      "%s | %s record %zu (t = %.2f s) | v %.2f m/s, w %.2f rad/s -> cmd (%.2f, %.2f)",
-      technique == data::Technique::kMinimal ? "Minimal (HLSD)" : "Most constrained (LfH)",
-      run.dataset, index, run.records[index].t, plan.velocity.v, plan.velocity.w, plan.action.v,
+      "%s record %zu (t = %.2f s) | v %.2f m/s, w %.2f rad/s -> cmd (%.2f, %.2f)", run.dataset,
+      index, run.records[index].t, plan.velocity.v, plan.velocity.w, plan.action.v,
       plan.action.w);
   return panel;
 }

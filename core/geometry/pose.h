@@ -15,7 +15,8 @@ struct Vec2 {
   Vec2 operator*(double s) const { return {x * s, y * s}; }
   double Dot(Vec2 o) const { return x * o.x + y * o.y; }
   double Cross(Vec2 o) const { return x * o.y - y * o.x; }
-  double Norm() const { return std::hypot(x, y); }
+  // Plain sqrt, not std::hypot: metre-scale values cannot overflow, and hypot is ~10x slower.
+  double Norm() const { return std::sqrt(x * x + y * y); }
   double SquaredNorm() const { return x * x + y * y; }
 };
 

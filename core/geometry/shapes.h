@@ -45,10 +45,12 @@ struct OrientedBox {
     const Vec2 l = ToLocal(p);
     const double dx = std::max(std::abs(l.x) - half_length, 0.0);
     const double dy = std::max(std::abs(l.y) - half_width, 0.0);
-    return std::hypot(dx, dy);
+    return std::sqrt(dx * dx + dy * dy);
   }
   // Radius of the circumscribed circle.
-  double BoundingRadius() const { return std::hypot(half_length, half_width); }
+  double BoundingRadius() const {
+    return std::sqrt(half_length * half_length + half_width * half_width);
+  }
   // Corner k in 0..3, counter-clockwise starting at (+l, +w).
   Vec2 Corner(int k) const {
     const double sl = (k == 0 || k == 3) ? half_length : -half_length;

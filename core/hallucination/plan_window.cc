@@ -14,7 +14,7 @@ using geometry::Vec2;
 // Appends 'pose' if it is far enough from the last kept pose (or 'force').
 void Keep(const Pose2& pose, const PlanConfig& config, bool force, Plan* plan) {
   const Pose2& last = plan->poses.back();
-  const double step = std::hypot(pose.x - last.x, pose.y - last.y);
+  const double step = (pose.Position() - last.Position()).Norm();
   const double turn = std::abs(geometry::NormalizeAngle(pose.yaw - last.yaw));
   if (force ? (step > 1e-9 || turn > 1e-9)
             : (step >= config.pose_spacing_m || turn >= config.yaw_spacing_rad)) {
@@ -63,7 +63,7 @@ std::optional<Plan> ExtractPlan(const data::RecordedRun& run, size_t index,
   Pose2 previous{};
   for (size_t k = index + 1; k < run.records.size(); ++k) {
     const Pose2 local = origin.Relative(run.records[k].pose);
-    travelled += std::hypot(local.x - previous.x, local.y - previous.y);
+    travelled += (local.Position() - previous.Position()).Norm();
     previous = local;
     const bool done = travelled >= config.horizon_length_m ||
                       run.records[k].t - start.t >= config.horizon_s - 1e-9;

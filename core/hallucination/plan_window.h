@@ -18,7 +18,7 @@ namespace mirage::hallucination {
 struct PlanConfig {
   double horizon_s = 8.0;
   double horizon_length_m = 2.75;
-  double pose_spacing_m = 0.03;
+  double pose_spacing_m = 0.05;
   double yaw_spacing_rad = 0.1;
 
   absl::Status Validate() const;

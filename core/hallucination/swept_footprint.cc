@@ -13,36 +13,21 @@ using geometry::Vec2;
 // Two intervals closer than this (metres) along a beam count as touching.
 constexpr float kTouch = 1e-6f;
 
-// The interval of the line o + t (cx, sy) inside the box, in the box frame: 'lo' is the
-// ray origin already in box coordinates. Returns false when the line misses.
-inline bool SlabInterval(Vec2 lo, double dx, double dy, double hl, double hw, double* t_in,
-                         double* t_out) {
-  double a = -std::numeric_limits<double>::infinity();
-  double b = std::numeric_limits<double>::infinity();
-  if (std::abs(dx) > 1e-15) {
-    const double inv = 1.0 / dx;
-    double t1 = (-hl - lo.x) * inv, t2 = (hl - lo.x) * inv;
-    if (t1 > t2) std::swap(t1, t2);
-    a = t1;
-    b = t2;
-  } else if (std::abs(lo.x) > hl) {
-    return false;
-  }
-  if (std::abs(dy) > 1e-15) {
-    const double inv = 1.0 / dy;
-    double t1 = (-hw - lo.y) * inv, t2 = (hw - lo.y) * inv;
-    if (t1 > t2) std::swap(t1, t2);
-    a = std::max(a, t1);
-    b = std::min(b, t2);
-  } else if (std::abs(lo.y) > hw) {
-    return false;
-  }
-  *t_in = a;
-  *t_out = b;
-  return a <= b;
-}
+// Keeps a direction component away from zero so the slab arithmetic below stays finite (the
+// sign does not matter: the slab's two distances are sorted afterwards).
+inline float NonZero(float d) { return std::fabs(d) < 1e-12f ? 1e-12f : d; }
+
+inline float Min(float a, float b) { return b < a ? b : a; }
+inline float Max(float a, float b) { return a < b ? b : a; }
 
 }  // namespace
+
+SweptFootprintCaster::SweptFootprintCaster(const geometry::LidarSpec& lidar) : fan_(lidar) {
+  for (int i = 0; i < lidar.beams; ++i) {
+    beam_x_.push_back(static_cast<float>(fan_.cos()[i]));
+    beam_y_.push_back(static_cast<float>(fan_.sin()[i]));
+  }
+}
 
 void SweptFootprint::Reset(const geometry::Footprint& footprint, const Plan& plan) {
   boxes_.clear();
@@ -74,41 +59,70 @@ void SweptFootprintCaster::Cast(const SweptFootprint& swept, BeamExits* out) {
   reach_.assign(n, 0.0f);
   pending_.clear();
   last_box_.assign(n, -2);
+  last_pending_.assign(n, -1);
   last_in_.resize(n);
   last_out_.resize(n);
-  const double* cx = fan_.cos();
-  const double* sy = fan_.sin();
   const Vec2 origin = fan_.origin();
 
-  auto add = [&](int i, float fin, float fout) {
+  // Adds an interval to beam i: extends its reach, or waits as pending (returns its index).
+  auto add = [&](int i, float fin, float fout) -> int {
     if (fin <= reach_[i] + kTouch) {
       reach_[i] = std::max(reach_[i], fout);
-    } else if (fin < range_max) {
-      pending_.push_back({i, fin, fout});
+      return -1;
     }
+    if (fin >= range_max) return -1;
+    pending_.push_back({i, fin, fout});
+    return static_cast<int>(pending_.size()) - 1;
   };
   const std::vector<OrientedBox>& boxes = swept.boxes();
+  t_in_.resize(n);
+  t_out_.resize(n);
   for (int k = 0; k < static_cast<int>(boxes.size()); ++k) {
     const OrientedBox& box = boxes[k];
     const Vec2 lo = box.ToLocal(origin);
     // Beyond range_max a box cannot change any result.
     if (lo.Norm() - box.BoundingRadius() > range_max) continue;
-    const double c = box.cos_yaw, s = box.sin_yaw;
+    const auto c = static_cast<float>(box.cos_yaw), s = static_cast<float>(box.sin_yaw);
+    const auto ox = static_cast<float>(lo.x), oy = static_cast<float>(lo.y);
+    const auto hl = static_cast<float>(box.half_length), hw = static_cast<float>(box.half_width);
     auto visit = [&](int first, int last) {
+      // Slab intervals for the whole run of beams, branch-free so that it vectorises.
+      const float* __restrict bx = beam_x_.data();
+      const float* __restrict by = beam_y_.data();
+      float* __restrict tin = t_in_.data();
+      float* __restrict tout = t_out_.data();
       for (int i = first; i <= last; ++i) {
-        const double dx = c * cx[i] + s * sy[i];
-        const double dy = -s * cx[i] + c * sy[i];
-        double t_in, t_out;
-        if (!SlabInterval(lo, dx, dy, box.half_length, box.half_width, &t_in, &t_out)) continue;
-        if (t_out < 0.0) continue;
-        const auto fin = static_cast<float>(t_in), fout = static_cast<float>(t_out);
-        add(i, fin, fout);
-        if (last_box_[i] == k - 1) {  // Bridge the gap to the previous placement.
-          add(i, std::min(fin, last_in_[i]), std::max(fout, last_out_[i]));
+        const float dx = NonZero(c * bx[i] + s * by[i]);
+        const float dy = NonZero(-s * bx[i] + c * by[i]);
+        const float ix = 1.0f / dx, iy = 1.0f / dy;
+        const float x1 = (-hl - ox) * ix, x2 = (hl - ox) * ix;
+        const float y1 = (-hw - oy) * iy, y2 = (hw - oy) * iy;
+        tin[i] = Max(Min(x1, x2), Min(y1, y2));
+        tout[i] = Min(Max(x1, x2), Max(y1, y2));
+      }
+      for (int i = first; i <= last; ++i) {
+        float fin = tin[i], fout = tout[i];
+        if (fin > fout || fout < 0.0f) continue;  // misses, or lies behind the sensor
+        if (last_box_[i] == k - 1) {
+          // The gap to the previous placement is inside their hull: one bridged interval.
+          const float prev_in = last_in_[i], prev_out = last_out_[i];
+          last_in_[i] = fin;
+          last_out_[i] = fout;
+          last_box_[i] = k;
+          fin = std::min(fin, prev_in);
+          fout = std::max(fout, prev_out);
+          if (last_pending_[i] >= 0) {  // Grow the previous placement's pending interval.
+            Pending& p = pending_[last_pending_[i]];
+            p.t_in = std::min(p.t_in, fin);
+            p.t_out = std::max(p.t_out, fout);
+            continue;
+          }
+        } else {
+          last_in_[i] = fin;
+          last_out_[i] = fout;
+          last_box_[i] = k;
         }
-        last_box_[i] = k;
-        last_in_[i] = fin;
-        last_out_[i] = fout;
+        last_pending_[i] = add(i, fin, fout);
       }
     };
     double a, b;
@@ -119,24 +133,31 @@ void SweptFootprintCaster::Cast(const SweptFootprint& swept, BeamExits* out) {
     }
   }
 
-  // Intervals seen before the run that reaches them: relax until nothing extends.
-  for (bool changed = !pending_.empty(); changed;) {
-    changed = false;
-    for (const Pending& p : pending_) {
-      if (p.t_in <= reach_[p.beam] + kTouch && p.t_out > reach_[p.beam]) {
-        reach_[p.beam] = p.t_out;
-        changed = true;
-      }
-    }
-  }
-
+  // Intervals that started beyond the reach when they were seen: bucket them by beam, sort each
+  // beam's few by entry, and sweep once - extend the reach while they touch it, and the first
+  // one that does not is the re-entry.
   out->exit.resize(n);
   out->reentry.assign(n, range_max);
-  for (int i = 0; i < n; ++i) out->exit[i] = std::min(reach_[i], range_max);
-  for (const Pending& p : pending_) {
-    if (p.t_in > reach_[p.beam] + kTouch && p.t_in < out->reentry[p.beam]) {
-      out->reentry[p.beam] = p.t_in;
+  bucket_start_.assign(n + 1, 0);
+  for (const Pending& p : pending_) ++bucket_start_[p.beam + 1];
+  for (int i = 0; i < n; ++i) bucket_start_[i + 1] += bucket_start_[i];
+  sorted_.resize(pending_.size());
+  fill_ = bucket_start_;
+  for (const Pending& p : pending_) sorted_[fill_[p.beam]++] = p;
+  for (int i = 0; i < n; ++i) {
+    Pending* first = sorted_.data() + bucket_start_[i];
+    Pending* last = sorted_.data() + bucket_start_[i + 1];
+    if (first != last) {
+      std::sort(first, last, [](const Pending& a, const Pending& b) { return a.t_in < b.t_in; });
+      for (const Pending* p = first; p != last; ++p) {
+        if (p->t_in > reach_[i] + kTouch) {
+          out->reentry[i] = std::min(p->t_in, range_max);
+          break;
+        }
+        reach_[i] = std::max(reach_[i], p->t_out);
+      }
     }
+    out->exit[i] = std::min(reach_[i], range_max);
   }
 }
 

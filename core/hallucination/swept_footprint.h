@@ -47,7 +47,7 @@ struct BeamExits {
 // instance per thread.
 class SweptFootprintCaster {
  public:
-  explicit SweptFootprintCaster(const geometry::LidarSpec& lidar) : fan_(lidar) {}
+  explicit SweptFootprintCaster(const geometry::LidarSpec& lidar);
   const geometry::BeamFan& fan() const { return fan_; }
 
   void Cast(const SweptFootprint& swept, BeamExits* out);
@@ -60,10 +60,13 @@ class SweptFootprintCaster {
   };
   geometry::BeamFan fan_;
   std::vector<float> reach_;
-  std::vector<Pending> pending_;
+  std::vector<Pending> pending_, sorted_;
+  std::vector<int> bucket_start_, fill_;
   // Per beam: the last box that the beam crossed, and that crossing's interval.
-  std::vector<int> last_box_;
+  std::vector<int> last_box_, last_pending_;
   std::vector<float> last_in_, last_out_;
+  // Beam directions as floats, and per-box scratch intervals, for the vectorised slab loop.
+  std::vector<float> beam_x_, beam_y_, t_in_, t_out_;
 };
 
 }  // namespace mirage::hallucination
