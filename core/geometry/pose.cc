@@ -3,7 +3,8 @@
 namespace mirage::geometry {
 
 double NormalizeAngle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
+  if (a > -M_PI && a <= M_PI) return a;  // the common case, without a libm call
+  a = std::remainder(a, 2.0 * M_PI);     // [-pi, pi]
   return a <= -M_PI ? a + 2.0 * M_PI : a;
 }
 

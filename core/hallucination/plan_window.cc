@@ -53,7 +53,13 @@ std::optional<Plan> ExtractPlan(const data::RecordedRun& run, size_t index,
                                 const PlanConfig& config) {
   if (index >= run.records.size()) return std::nullopt;
   const data::RunRecord& start = run.records[index];
-  const Pose2 origin = start.pose;
+  // Records in the frame of c_t; the rotation is computed once, not per record.
+  const double c = std::cos(start.pose.yaw), s = std::sin(start.pose.yaw);
+  auto to_local = [&](const Pose2& p) {
+    const double dx = p.x - start.pose.x, dy = p.y - start.pose.y;
+    return Pose2{c * dx + s * dy, -s * dx + c * dy,
+                 geometry::NormalizeAngle(p.yaw - start.pose.yaw)};
+  };
   Plan plan;
   plan.poses.push_back(Pose2{});
   plan.arc_length.push_back(0.0);
@@ -62,7 +68,7 @@ std::optional<Plan> ExtractPlan(const data::RecordedRun& run, size_t index,
   double travelled = 0.0;
   Pose2 previous{};
   for (size_t k = index + 1; k < run.records.size(); ++k) {
-    const Pose2 local = origin.Relative(run.records[k].pose);
+    const Pose2 local = to_local(run.records[k].pose);
     travelled += (local.Position() - previous.Position()).Norm();
     previous = local;
     const bool done = travelled >= config.horizon_length_m ||

@@ -22,6 +22,15 @@ inline float Max(float a, float b) { return a < b ? b : a; }
 
 }  // namespace
 
+bool SweptFootprint::IsClear(Vec2 p, double clearance) const {
+  for (const OrientedBox& b : boxes_) {
+    const double reach = b.BoundingRadius() + clearance;
+    if ((p - b.centre).SquaredNorm() > reach * reach) continue;
+    if (b.Distance(p) < clearance) return false;
+  }
+  return true;
+}
+
 SweptFootprintCaster::SweptFootprintCaster(const geometry::LidarSpec& lidar) : fan_(lidar) {
   for (int i = 0; i < lidar.beams; ++i) {
     beam_x_.push_back(static_cast<float>(fan_.cos()[i]));

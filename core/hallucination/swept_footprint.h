@@ -27,6 +27,8 @@ class SweptFootprint {
   bool Contains(geometry::Vec2 p, double tolerance = 0.0) const;
   // Distance from 'p' to the union (0 inside).
   double Distance(geometry::Vec2 p) const;
+  // True when no part of the union is closer than 'clearance' to 'p' (faster than Distance).
+  bool IsClear(geometry::Vec2 p, double clearance) const;
 
  private:
   std::vector<geometry::OrientedBox> boxes_;
