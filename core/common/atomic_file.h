@@ -2,6 +2,7 @@
 #define MIRAGE_CORE_COMMON_ATOMIC_FILE_H_
 
 #include <string>
+#include <vector>
 #include "absl/strings/string_view.h"
 
 #include "absl/status/status.h"
@@ -13,8 +14,12 @@ namespace mirage::common {
 // fsync'ed and renamed over 'path'. A crash at any point leaves either the old file or the
 // new one, never a partial file; on failure the temporary file is removed.
 absl::Status WriteFileAtomically(const std::string& path, absl::string_view contents);
+// The same for contents given as consecutive pieces (written without joining them first).
+absl::Status WriteFileAtomically(const std::string& path,
+                                 const std::vector<absl::string_view>& pieces);
 
-// Reads the whole file; NotFound / PermissionDenied / DataLoss name the path.
+// Reads the whole file. Errors name the path: NotFound, PermissionDenied, InvalidArgument for
+// something that is not a regular file, Internal otherwise.
 absl::StatusOr<std::string> ReadFile(const std::string& path);
 
 }  // namespace mirage::common

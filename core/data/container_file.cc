@@ -31,16 +31,28 @@ absl::string_view FileKindName(FileKind kind) {
   return "unknown kind";
 }
 
-std::string EncodeContainer(FileKind kind, absl::string_view payload) {
+// The 32-byte header for a payload made of 'pieces'.
+std::string EncodeHeader(FileKind kind, const std::vector<absl::string_view>& pieces) {
+  uint64_t size = 0;
+  uint32_t crc = 0;
+  for (absl::string_view piece : pieces) {
+    size += piece.size();
+    crc = common::Crc32c(piece.data(), piece.size(), crc);
+  }
   common::ByteWriter w;
   w.PutArray(kMagic, sizeof(kMagic));
   w.Put<uint32_t>(kContainerVersion);
   w.Put<uint32_t>(static_cast<uint32_t>(kind));
-  w.Put<uint64_t>(payload.size());
-  w.Put<uint32_t>(common::Crc32c(payload.data(), payload.size()));
+  w.Put<uint64_t>(size);
+  w.Put<uint32_t>(crc);
   w.Put<uint32_t>(common::Crc32c(w.bytes().data(), w.bytes().size()));
-  w.bytes().append(payload.data(), payload.size());
   return std::move(w.bytes());
+}
+
+std::string EncodeContainer(FileKind kind, absl::string_view payload) {
+  std::string file = EncodeHeader(kind, {payload});
+  file.append(payload.data(), payload.size());
+  return file;
 }
 
 absl::StatusOr<FileKind> DetectContainerKind(absl::string_view name, absl::string_view bytes) {
@@ -99,7 +111,15 @@ absl::StatusOr<absl::string_view> DecodeContainer(absl::string_view name, absl::
 }
 
 absl::Status WriteContainerFile(const std::string& path, FileKind kind, absl::string_view payload) {
-  return common::WriteFileAtomically(path, EncodeContainer(kind, payload));
+  return WriteContainerFile(path, kind, std::vector<absl::string_view>{payload});
+}
+
+absl::Status WriteContainerFile(const std::string& path, FileKind kind,
+                                const std::vector<absl::string_view>& payload) {
+  const std::string header = EncodeHeader(kind, payload);
+  std::vector<absl::string_view> pieces{header};
+  pieces.insert(pieces.end(), payload.begin(), payload.end());
+  return common::WriteFileAtomically(path, pieces);
 }
 
 absl::Status ReadContainerFile(const std::string& path, FileKind expected, std::string* payload) {

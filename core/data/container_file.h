@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 #include "absl/strings/string_view.h"
 
 #include "absl/status/status.h"
@@ -44,6 +45,9 @@ absl::StatusOr<FileKind> DetectContainerKind(absl::string_view name, absl::strin
 
 // Encodes and writes atomically (temp file + rename).
 absl::Status WriteContainerFile(const std::string& path, FileKind kind, absl::string_view payload);
+// The same for a payload given as consecutive pieces, written without joining them.
+absl::Status WriteContainerFile(const std::string& path, FileKind kind,
+                                const std::vector<absl::string_view>& payload);
 
 // Reads the whole file and checks it; on success '*payload' is the checked payload.
 absl::Status ReadContainerFile(const std::string& path, FileKind expected, std::string* payload);

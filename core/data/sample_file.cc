@@ -67,7 +67,15 @@ absl::Status ValidateSampleSet(const SampleSet& set) {
   return absl::OkStatus();
 }
 
-std::string EncodeSamplePayload(const SampleSet& set) {
+namespace {
+
+template <typename T>
+absl::string_view Bytes(const std::vector<T>& v) {
+  return absl::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+// The fixed fields before the arrays.
+std::string EncodeSampleHead(const SampleSet& set) {
   common::ByteWriter w;
   w.Put<uint32_t>(kSamplePayloadVersion);
   w.Put<uint32_t>(static_cast<uint32_t>(set.technique));
@@ -79,13 +87,22 @@ std::string EncodeSamplePayload(const SampleSet& set) {
     w.Put<double>(v);
   }
   w.Put<uint64_t>(set.size());
-  w.PutArray(set.ranges.data(), set.ranges.size());
-  w.PutArray(set.goal.data(), set.goal.size());
-  w.PutArray(set.velocity.data(), set.velocity.size());
-  w.PutArray(set.action.data(), set.action.size());
-  w.PutArray(set.source.data(), set.source.size());
-  w.PutArray(set.flipped.data(), set.flipped.size());
   return std::move(w.bytes());
+}
+
+// The payload as pieces: 'head' (which must outlive them), then views of the arrays.
+std::vector<absl::string_view> SamplePieces(const SampleSet& set, const std::string& head) {
+  return {head,           Bytes(set.ranges), Bytes(set.goal),   Bytes(set.velocity),
+          Bytes(set.action), Bytes(set.source), Bytes(set.flipped)};
+}
+
+}  // namespace
+
+std::string EncodeSamplePayload(const SampleSet& set) {
+  const std::string head = EncodeSampleHead(set);
+  std::string payload;
+  for (absl::string_view piece : SamplePieces(set, head)) payload.append(piece.data(), piece.size());
+  return payload;
 }
 
 absl::StatusOr<SampleSet> DecodeSamplePayload(absl::string_view name, absl::string_view payload) {
@@ -143,7 +160,8 @@ absl::Status WriteSampleFile(const std::string& path, const SampleSet& set) {
   if (absl::Status s = ValidateSampleSet(set); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("not writing ", path, ": ", s.message()));
   }
-  return WriteContainerFile(path, FileKind::kTrainingSamples, EncodeSamplePayload(set));
+  const std::string head = EncodeSampleHead(set);
+  return WriteContainerFile(path, FileKind::kTrainingSamples, SamplePieces(set, head));
 }
 
 absl::StatusOr<SampleSet> ReadSampleFile(const std::string& path) {

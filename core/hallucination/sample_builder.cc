@@ -13,6 +13,16 @@
 namespace mirage::hallucination {
 namespace {
 
+// Room for 'count' samples of 'beams' ranges in every column.
+void Reserve(data::SampleSet* set, size_t count, int beams) {
+  set->ranges.reserve(count * beams);
+  set->goal.reserve(2 * count);
+  set->velocity.reserve(2 * count);
+  set->action.reserve(2 * count);
+  set->source.reserve(count);
+  set->flipped.reserve(count);
+}
+
 // Appends one sample (scan + the plan's goal, velocity and action) to 'set'.
 void AppendSample(const float* scan, const Plan& plan, geometry::Vec2 goal, uint32_t source,
                   data::SampleSet* set) {
@@ -36,6 +46,8 @@ void BuildRange(const data::RecordedRun& run, const HallucinationConfig& config,
   const int beams = config.lidar.beams;
   const bool minimal = config.technique == data::Technique::kMinimal;
   std::vector<float> sampled(static_cast<size_t>(beams) * config.scans_per_sample);
+  const size_t per_record = (minimal ? config.scans_per_sample : 1) * (config.flip ? 2 : 1);
+  Reserve(out, (end - begin) * per_record, beams);
   for (size_t k = begin; k < end; ++k, done->fetch_add(1, std::memory_order_relaxed)) {
     const size_t index = indices[k];
     const std::optional<Plan> plan = ExtractPlan(run, index, config.plan);
@@ -122,7 +134,13 @@ absl::StatusOr<data::SampleSet> BuildSamples(const data::RecordedRun& run,
   set.provenance = absl::StrCat("run dataset=", run.dataset, " run_seed=", run.seed,
                                 " records=", run.records.size(), " | ", config.Describe(),
                                 " | seed=", seed);
-  for (const data::SampleSet& part : parts) Append(part, &set);
+  size_t total = 0;
+  for (const data::SampleSet& part : parts) total += part.size();
+  Reserve(&set, total, config.lidar.beams);
+  for (data::SampleSet& part : parts) {
+    Append(part, &set);
+    part = data::SampleSet{};  // release each part as soon as it is copied
+  }
   if (set.size() == 0) {
     return absl::InvalidArgumentError(absl::StrCat(
         "the run (", run.records.size(), " records) is shorter than one plan horizon (",
