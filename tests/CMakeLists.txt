@@ -49,3 +49,11 @@ mirage_test(scene_renderer_test client/scene_renderer_test.cc DEPS mirage::rende
 add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/cli_end_to_end_test.sh $<TARGET_FILE:mirage>)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)
+
+# Style: every C++ source is clang-formatted (.clang-format).
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME clang_format
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${CLANG_FORMAT}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -31,8 +31,9 @@ int RunHallucinate(const HallucinateOptions& o) {
   if (!settings.ok()) return ReportError("hallucinate", settings.status());
   hallucination::HallucinationConfig config = settings->hallucination;
   config.technique = *technique;
-  const int threads =
-      o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
   Progress progress(absl::StrFormat("hallucinate %s from %s (%d threads, seed %d)",
                                     data::TechniqueName(*technique), o.run, threads, o.seed));
@@ -64,8 +65,7 @@ void RegisterHallucinate(CLI::App* app, int* exit_code) {
   cmd->add_option("--run", options->run, "Recorded-run file from `mirage collect`")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--technique,-t", options->technique,
-                  "most-constrained (lfh) or minimal (hlsd)")
+  cmd->add_option("--technique,-t", options->technique, "most-constrained (lfh) or minimal (hlsd)")
       ->capture_default_str();
   cmd->add_option("--config", options->config, "Pipeline config (text-proto)")
       ->check(CLI::ExistingFile);

@@ -35,8 +35,8 @@ void PrintSamples(const std::string& path, const data::SampleSet& set) {
   std::printf("%s: training samples, technique %s, %zu samples (%zu flipped)\n", path.c_str(),
               data::TechniqueName(set.technique), set.size(), flipped);
   std::printf("  lidar %d beams from %.5f rad step %.6f rad, clip %.2f m; mean range %.3f m\n",
-              set.lidar.beams, set.lidar.angle_min, set.lidar.angle_increment,
-              set.lidar.range_max, mean_range);
+              set.lidar.beams, set.lidar.angle_min, set.lidar.angle_increment, set.lidar.range_max,
+              mean_range);
   std::printf("  provenance: %s\n", set.provenance.c_str());
 }
 

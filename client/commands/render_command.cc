@@ -51,8 +51,7 @@ render::HallucinationPanel MakePanel(const hallucination::HallucinationConfig& c
   }
   panel.caption = absl::StrFormat(
       "%s record %zu (t = %.2f s) | v %.2f m/s, w %.2f rad/s -> cmd (%.2f, %.2f)", run.dataset,
-      index, run.records[index].t, plan.velocity.v, plan.velocity.w, plan.action.v,
-      plan.action.w);
+      index, run.records[index].t, plan.velocity.v, plan.velocity.w, plan.action.v, plan.action.w);
   return panel;
 }
 
@@ -72,9 +71,9 @@ int RunRender(const RenderCommandOptions& o) {
     techniques = {*t};
   }
   if (o.sample >= run->records.size()) {
-    return ReportError("render", absl::InvalidArgumentError(absl::StrFormat(
-                                     "--sample %zu is past the run's %zu records", o.sample,
-                                     run->records.size())));
+    return ReportError("render", absl::InvalidArgumentError(
+                                     absl::StrFormat("--sample %zu is past the run's %zu records",
+                                                     o.sample, run->records.size())));
   }
   const std::optional<hallucination::Plan> plan =
       hallucination::ExtractPlan(*run, o.sample, config.plan);

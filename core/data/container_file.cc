@@ -58,16 +58,15 @@ std::string EncodeContainer(FileKind kind, absl::string_view payload) {
 absl::StatusOr<FileKind> DetectContainerKind(absl::string_view name, absl::string_view bytes) {
   if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     if (bytes.size() < sizeof(kMagic) && bytes == absl::string_view(kMagic, bytes.size())) {
-      return absl::DataLossError(absl::StrCat(name, ": truncated: ", bytes.size(),
-                                              " bytes, shorter than the header"));
+      return absl::DataLossError(
+          absl::StrCat(name, ": truncated: ", bytes.size(), " bytes, shorter than the header"));
     }
     return absl::InvalidArgumentError(
         absl::StrCat(name, ": not a Mirage data file (bad magic bytes)"));
   }
   if (bytes.size() < kContainerHeaderSize) {
     return absl::DataLossError(absl::StrCat(name, ": truncated: ", bytes.size(),
-                                            " bytes, the header alone is ",
-                                            kContainerHeaderSize));
+                                            " bytes, the header alone is ", kContainerHeaderSize));
   }
   const char* h = bytes.data();
   if (common::Crc32c(h, 28) != Load<uint32_t>(h + 28)) {
@@ -92,8 +91,8 @@ absl::StatusOr<absl::string_view> DecodeContainer(absl::string_view name, absl::
   absl::StatusOr<FileKind> kind = DetectContainerKind(name, bytes);
   if (!kind.ok()) return kind.status();
   if (*kind != expected) {
-    return absl::InvalidArgumentError(absl::StrCat(name, ": holds ", FileKindName(*kind),
-                                                   ", expected ", FileKindName(expected)));
+    return absl::InvalidArgumentError(
+        absl::StrCat(name, ": holds ", FileKindName(*kind), ", expected ", FileKindName(expected)));
   }
   const char* h = bytes.data();
   const auto size = Load<uint64_t>(h + 16);

@@ -37,7 +37,7 @@ std::string EncodeContainer(FileKind kind, absl::string_view payload);
 // Every error is DataLoss (truncated, corrupt) or InvalidArgument (foreign or wrong kind) and
 // its message starts with 'name' (the file's path).
 absl::StatusOr<absl::string_view> DecodeContainer(absl::string_view name, absl::string_view bytes,
-                                                 FileKind expected);
+                                                  FileKind expected);
 
 // The kind a file claims in its header (magic, header checksum and version checked; the
 // payload is not). For tools that accept any Mirage data file.

@@ -16,8 +16,7 @@ absl::Status ExplorationConfig::Validate() const {
   }
   if (v_min < limits.v_min || v_max > limits.v_max) {
     return bad(absl::StrCat("exploration speeds [", v_min, ", ", v_max,
-                            "] exceed the robot limits [", limits.v_min, ", ", limits.v_max,
-                            "]"));
+                            "] exceed the robot limits [", limits.v_min, ", ", limits.v_max, "]"));
   }
   if (!(std::isfinite(w_max) && w_max >= 0.0 && w_max <= limits.w_max)) {
     return bad(absl::StrCat("exploration w_max must be in [0, ", limits.w_max, "], got ", w_max));
@@ -70,9 +69,9 @@ absl::StatusOr<RecordedRun> Explore(const ExplorationConfig& config, uint64_t se
       "exploration dataset=%s v=[%g,%g] w_max=%g hold=[%g,%g]s cmd_accel=%g/%g rate=%gHz "
       "duration=%gs limits v=[%g,%g] w_max=%g accel=%g/%g seed=%d",
       config.dataset, config.v_min, config.v_max, config.w_max, config.hold_min_s,
-      config.hold_max_s, config.command_linear_accel, config.command_angular_accel,
-      config.rate_hz, config.duration_s, config.limits.v_min, config.limits.v_max,
-      config.limits.w_max, config.limits.linear_accel, config.limits.angular_accel, seed);
+      config.hold_max_s, config.command_linear_accel, config.command_angular_accel, config.rate_hz,
+      config.duration_s, config.limits.v_min, config.limits.v_max, config.limits.w_max,
+      config.limits.linear_accel, config.limits.angular_accel, seed);
   run.records.reserve(steps + 1);
 
   robot::Limits command_limits = config.limits;

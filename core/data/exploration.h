@@ -17,9 +17,9 @@ namespace mirage::data {
 // commands change smoothly), and the robot follows the command within its own limits.
 struct ExplorationConfig {
   std::string dataset = "d0.4";
-  double v_min = 0.38;              // m/s
-  double v_max = 0.42;              // m/s
-  double w_max = 1.57;              // rad/s
+  double v_min = 0.38;  // m/s
+  double v_max = 0.42;  // m/s
+  double w_max = 1.57;  // rad/s
   double hold_min_s = 0.5;
   double hold_max_s = 2.0;
   double command_linear_accel = 1.0;   // m/s^2

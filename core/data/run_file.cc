@@ -27,9 +27,8 @@ std::string EncodeRunPayload(const RecordedRun& run) {
   w.PutString(run.provenance);
   w.Put<uint64_t>(run.records.size());
   for (const RunRecord& r : run.records) {
-    const double values[kValuesPerRecord] = {r.t,          r.pose.x,    r.pose.y,
-                                             r.pose.yaw,   r.velocity.v, r.velocity.w,
-                                             r.command.v,  r.command.w};
+    const double values[kValuesPerRecord] = {r.t,          r.pose.x,     r.pose.y,    r.pose.yaw,
+                                             r.velocity.v, r.velocity.w, r.command.v, r.command.w};
     w.PutArray(values, kValuesPerRecord);
   }
   return std::move(w.bytes());
@@ -42,8 +41,8 @@ absl::StatusOr<RecordedRun> DecodeRunPayload(absl::string_view name, absl::strin
   uint64_t count = 0;
   if (absl::Status s = r.Get(&version, "the payload version"); !s.ok()) return WithName(name, s);
   if (version != kRunPayloadVersion) {
-    return absl::InvalidArgumentError(absl::StrCat(name, ": recorded-run payload version ",
-                                                   version, " is not supported"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(name, ": recorded-run payload version ", version, " is not supported"));
   }
   for (absl::Status s :
        {r.GetString(&run.dataset, "the data set name"), r.Get(&run.seed, "the seed"),
@@ -73,8 +72,8 @@ absl::StatusOr<RecordedRun> DecodeRunPayload(absl::string_view name, absl::strin
       }
     }
     if (!(v[0] > previous_t)) {
-      return absl::DataLossError(absl::StrCat(name, ": record ", i, " time ", v[0],
-                                              " does not increase"));
+      return absl::DataLossError(
+          absl::StrCat(name, ": record ", i, " time ", v[0], " does not increase"));
     }
     previous_t = v[0];
     run.records[i] = {v[0], {v[1], v[2], v[3]}, {v[4], v[5]}, {v[6], v[7]}};
@@ -83,7 +82,13 @@ absl::StatusOr<RecordedRun> DecodeRunPayload(absl::string_view name, absl::strin
 }
 
 absl::Status WriteRunFile(const std::string& path, const RecordedRun& run) {
-  return WriteContainerFile(path, FileKind::kRecordedRun, EncodeRunPayload(run));
+  // Refuse to write what ReadRunFile would refuse to read.
+  const std::string payload = EncodeRunPayload(run);
+  if (absl::StatusOr<RecordedRun> check = DecodeRunPayload("run", payload); !check.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("not writing ", path, ": ", check.status().message()));
+  }
+  return WriteContainerFile(path, FileKind::kRecordedRun, payload);
 }
 
 absl::StatusOr<RecordedRun> ReadRunFile(const std::string& path) {

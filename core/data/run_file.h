@@ -11,7 +11,8 @@
 namespace mirage::data {
 
 // Recorded-run files ("mirage collect" output): a container of kind kRecordedRun whose payload
-// is described in docs/file_formats.md. Written atomically.
+// is described in docs/file_formats.md. Written atomically; InvalidArgument (and nothing
+// written) for a run that could not be read back (non-finite values, times not increasing).
 absl::Status WriteRunFile(const std::string& path, const RecordedRun& run);
 
 // Reads and checks a run file: container checks, then the payload's structure, finite values and

@@ -42,8 +42,8 @@ absl::Status ValidateSampleSet(const SampleSet& set) {
   }
   const size_t n = set.size();
   const size_t beams = static_cast<size_t>(set.lidar.beams);
-  if (set.ranges.size() != n * beams || set.goal.size() != 2 * n ||
-      set.velocity.size() != 2 * n || set.action.size() != 2 * n || set.flipped.size() != n) {
+  if (set.ranges.size() != n * beams || set.goal.size() != 2 * n || set.velocity.size() != 2 * n ||
+      set.action.size() != 2 * n || set.flipped.size() != n) {
     return absl::InvalidArgumentError(absl::StrCat(
         "sample arrays disagree: ", n, " samples, ", set.ranges.size(), " ranges (", beams,
         " beams each), ", set.goal.size(), " goal, ", set.velocity.size(), " velocity, ",
@@ -57,8 +57,8 @@ absl::Status ValidateSampleSet(const SampleSet& set) {
   for (size_t i = 0; i < set.ranges.size(); ++i) {
     if (set.ranges[i] < 0.0f || set.ranges[i] > max_range) {
       return absl::InvalidArgumentError(absl::StrCat("sample ", i / beams, " beam ", i % beams,
-                                                     " range ", set.ranges[i],
-                                                     " is outside [0, ", max_range, "]"));
+                                                     " range ", set.ranges[i], " is outside [0, ",
+                                                     max_range, "]"));
     }
   }
   for (uint8_t f : set.flipped) {
@@ -81,9 +81,9 @@ std::string EncodeSampleHead(const SampleSet& set) {
   w.Put<uint32_t>(static_cast<uint32_t>(set.technique));
   w.PutString(set.provenance);
   w.Put<int32_t>(set.lidar.beams);
-  for (double v : {set.lidar.angle_min, set.lidar.angle_increment, set.lidar.range_min,
-                   set.lidar.range_max, set.lidar.mount.x, set.lidar.mount.y,
-                   set.lidar.mount.yaw}) {
+  for (double v :
+       {set.lidar.angle_min, set.lidar.angle_increment, set.lidar.range_min, set.lidar.range_max,
+        set.lidar.mount.x, set.lidar.mount.y, set.lidar.mount.yaw}) {
     w.Put<double>(v);
   }
   w.Put<uint64_t>(set.size());
@@ -92,8 +92,13 @@ std::string EncodeSampleHead(const SampleSet& set) {
 
 // The payload as pieces: 'head' (which must outlive them), then views of the arrays.
 std::vector<absl::string_view> SamplePieces(const SampleSet& set, const std::string& head) {
-  return {head,           Bytes(set.ranges), Bytes(set.goal),   Bytes(set.velocity),
-          Bytes(set.action), Bytes(set.source), Bytes(set.flipped)};
+  return {head,
+          Bytes(set.ranges),
+          Bytes(set.goal),
+          Bytes(set.velocity),
+          Bytes(set.action),
+          Bytes(set.source),
+          Bytes(set.flipped)};
 }
 
 }  // namespace
@@ -101,7 +106,8 @@ std::vector<absl::string_view> SamplePieces(const SampleSet& set, const std::str
 std::string EncodeSamplePayload(const SampleSet& set) {
   const std::string head = EncodeSampleHead(set);
   std::string payload;
-  for (absl::string_view piece : SamplePieces(set, head)) payload.append(piece.data(), piece.size());
+  for (absl::string_view piece : SamplePieces(set, head))
+    payload.append(piece.data(), piece.size());
   return payload;
 }
 

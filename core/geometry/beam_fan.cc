@@ -11,8 +11,7 @@ constexpr double kSectorMargin = 1e-6;
 
 }  // namespace
 
-BeamFan::BeamFan(const LidarSpec& spec)
-    : spec_(spec), angle0_(spec.mount.yaw + spec.angle_min) {
+BeamFan::BeamFan(const LidarSpec& spec) : spec_(spec), angle0_(spec.mount.yaw + spec.angle_min) {
   cos_.resize(spec.beams);
   sin_.resize(spec.beams);
   for (int i = 0; i < spec.beams; ++i) {

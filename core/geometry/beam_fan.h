@@ -46,6 +46,11 @@ template <typename F>
 void BeamFan::ForBeamsInSector(double lo, double hi, F&& f) const {
   const int n = spec_.beams;
   const double inc = spec_.angle_increment;
+  // Shift the sector so it starts within one turn after beam 0; then it can overlap the fan
+  // (at most 2 pi wide) only as itself or one turn earlier or later.
+  const double shift = 2.0 * M_PI * std::floor((lo - angle0_) / (2.0 * M_PI));
+  lo -= shift;
+  hi -= shift;
   for (int k = -1; k <= 1; ++k) {
     const double a = lo + 2.0 * M_PI * k - angle0_;
     const double b = hi + 2.0 * M_PI * k - angle0_;

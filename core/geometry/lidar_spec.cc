@@ -13,14 +13,14 @@ bool LidarSpec::IsMirrorSymmetric(double tolerance) const {
 
 absl::Status LidarSpec::Validate() const {
   if (beams < 1 || beams > 100000) {
-    return absl::InvalidArgumentError(absl::StrCat("lidar beams must be in [1, 100000], got ",
-                                                   beams));
+    return absl::InvalidArgumentError(
+        absl::StrCat("lidar beams must be in [1, 100000], got ", beams));
   }
   if (!std::isfinite(angle_min) || !std::isfinite(angle_increment) ||
       !(angle_increment > 0.0 || beams == 1)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "lidar angles must be finite with a positive increment, got angle_min ", angle_min,
-        " angle_increment ", angle_increment));
+    return absl::InvalidArgumentError(
+        absl::StrCat("lidar angles must be finite with a positive increment, got angle_min ",
+                     angle_min, " angle_increment ", angle_increment));
   }
   if (angle_increment * (beams - 1) > 2.0 * M_PI + 1e-9) {
     return absl::InvalidArgumentError(

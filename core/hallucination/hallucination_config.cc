@@ -14,9 +14,9 @@ absl::Status HallucinationConfig::Validate() const {
     return absl::InvalidArgumentError("unknown hallucination technique");
   }
   if (!footprint.At(geometry::Pose2{}).Contains(lidar.mount.Position())) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "the LiDAR mount (", lidar.mount.x, ", ", lidar.mount.y,
-        ") must lie inside the footprint: beams start inside the swept footprint"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("the LiDAR mount (", lidar.mount.x, ", ", lidar.mount.y,
+                     ") must lie inside the footprint: beams start inside the swept footprint"));
   }
   if (flip && !lidar.IsMirrorSymmetric(1e-6)) {
     return absl::InvalidArgumentError(
@@ -49,9 +49,10 @@ std::string HallucinationConfig::Describe() const {
       footprint.length, footprint.width, footprint.padding, footprint.centre_offset_x,
       plan.horizon_s, plan.horizon_length_m, plan.pose_spacing_m, plan.yaw_spacing_rad,
       minimal.triple_half_span_m, minimal.triple_stride_m, minimal.straight_tolerance_m,
-      minimal.point_radius_m, minimal.multiscale ? 1 : 0, sampler.min_run_beams, sampler.max_run_beams,
-      sampler.free_probability, sampler.clearance_time_s, sampler.clearance_cone_rad,
-      sample_stride, scans_per_sample, flip ? 1 : 0, local_goal_distance_m);
+      minimal.point_radius_m, minimal.multiscale ? 1 : 0, sampler.min_run_beams,
+      sampler.max_run_beams, sampler.free_probability, sampler.clearance_time_s,
+      sampler.clearance_cone_rad, sample_stride, scans_per_sample, flip ? 1 : 0,
+      local_goal_distance_m);
 }
 
 }  // namespace mirage::hallucination

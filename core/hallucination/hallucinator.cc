@@ -17,8 +17,7 @@ void Hallucinator::MostConstrained(const Plan& plan, HallucinatedScan* out) {
 
 void Hallucinator::Minimal(const Plan& plan, HallucinatedScan* out) {
   MostConstrained(plan, out);
-  out->minimal = BuildMinimalSet(plan, out->swept, config_.footprint.HalfWidth(),
-                                 config_.minimal);
+  out->minimal = BuildMinimalSet(plan, out->swept, config_.footprint.HalfWidth(), config_.minimal);
   out->max_range = out->exits.reentry;  // already capped at range_max
   CastMinimalSet(caster_.fan(), out->minimal, out->max_range.data());
   for (size_t i = 0; i < out->max_range.size(); ++i) {

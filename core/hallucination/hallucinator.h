@@ -15,10 +15,10 @@ namespace mirage::hallucination {
 // Everything hallucinated for one plan, robot frame at c_t. Ranges are metres from the sensor,
 // one per beam of the configured LiDAR.
 struct HallucinatedScan {
-  SweptFootprint swept;           // C*_free of the most constrained set
-  BeamExits exits;                // exits.exit: the LfH scan and the HLSD min range
-  MinimalSet minimal;             // HLSD representative minimal set (minimal technique only)
-  std::vector<float> max_range;   // HLSD per-beam max range (minimal technique only)
+  SweptFootprint swept;          // C*_free of the most constrained set
+  BeamExits exits;               // exits.exit: the LfH scan and the HLSD min range
+  MinimalSet minimal;            // HLSD representative minimal set (minimal technique only)
+  std::vector<float> max_range;  // HLSD per-beam max range (minimal technique only)
 };
 
 // Hallucinates obstacles for plans, with both techniques. Holds scratch memory and a sampler:
@@ -34,8 +34,8 @@ class Hallucinator {
   void Minimal(const Plan& plan, HallucinatedScan* out);
   // Draws 'count' augmented scans (count * beams values) between the min and max ranges of
   // 'scan' (from Minimal) with the speed-dependent clearance for 'velocity'.
-  void SampleScans(const HallucinatedScan& scan, robot::Twist velocity, int count,
-                   common::Rng& rng, float* out);
+  void SampleScans(const HallucinatedScan& scan, robot::Twist velocity, int count, common::Rng& rng,
+                   float* out);
 
   const HallucinationConfig& config() const { return config_; }
   const RangeSampler& sampler() const { return sampler_; }

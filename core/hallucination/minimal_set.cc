@@ -39,8 +39,8 @@ void AppendOutside(const Segment& wall, const SweptFootprint& swept,
   std::sort(inside.begin(), inside.end());
   double from = 0.0;
   auto emit = [&](double to) {
-    if (to - from >= kMinPieceLength) out->push_back({line.origin + line.direction * from,
-                                                      line.origin + line.direction * to});
+    if (to - from >= kMinPieceLength)
+      out->push_back({line.origin + line.direction * from, line.origin + line.direction * to});
   };
   for (const auto& [t_in, t_out] : inside) {
     if (t_in > from) emit(t_in);
@@ -89,8 +89,7 @@ void AddChord(const Plan& plan, const SweptFootprint& swept, double half_width,
       AppendOutside({cm + inward * half_width, cm_mirror - inward * half_width}, swept, scratch,
                     &set->walls);
     } else if (points) {
-      const Circle point{cm + inward * (half_width + config.point_radius_m),
-                         config.point_radius_m};
+      const Circle point{cm + inward * (half_width + config.point_radius_m), config.point_radius_m};
       if (swept.IsClear(point.centre, point.radius - 1e-9)) set->points.push_back(point);
     }
   }

@@ -40,12 +40,13 @@ struct Plan {
 std::optional<Plan> ExtractPlan(const data::RecordedRun& run, size_t index,
                                 const PlanConfig& config);
 
-// Builds a plan from poses already in the robot frame (tests and inspection requests);
-// the same spacing rule applies.
+// Builds a plan from poses already in the robot frame (tests and inspection requests): the same
+// spacing rule applies, but every pose is used (the caller chooses the horizon).
 Plan PlanFromPoses(const std::vector<geometry::Pose2>& poses, const PlanConfig& config);
 
 // Unit vector (robot frame) to the first plan position farther than 'distance' from the origin;
-// the last position when none is; the final heading when the plan does not move.
+// the last position when none is (which may lie behind the robot for a tight loop); the final
+// heading when the plan ends where it started.
 geometry::Vec2 LocalGoal(const Plan& plan, double distance);
 
 }  // namespace mirage::hallucination

@@ -36,8 +36,8 @@ void RangeSampler::SetBounds(const float* min_range, const float* max_range,
   const auto clearance = static_cast<float>(speed * config_.clearance_time_s);
   for (int i = 0; i < lidar_.beams; ++i) {
     float lo = min_range[i];
-    if (clearance > lo &&
-        std::abs(geometry::NormalizeAngle(beam_angle_[i] - heading)) <= config_.clearance_cone_rad) {
+    if (clearance > lo && std::abs(geometry::NormalizeAngle(beam_angle_[i] - heading)) <=
+                              config_.clearance_cone_rad) {
       lo = clearance;
     }
     upper_[i] = max_range[i];

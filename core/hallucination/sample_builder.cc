@@ -131,9 +131,9 @@ absl::StatusOr<data::SampleSet> BuildSamples(const data::RecordedRun& run,
   data::SampleSet set;
   set.technique = config.technique;
   set.lidar = config.lidar;
-  set.provenance = absl::StrCat("run dataset=", run.dataset, " run_seed=", run.seed,
-                                " records=", run.records.size(), " | ", config.Describe(),
-                                " | seed=", seed);
+  set.provenance =
+      absl::StrCat("run dataset=", run.dataset, " run_seed=", run.seed,
+                   " records=", run.records.size(), " | ", config.Describe(), " | seed=", seed);
   size_t total = 0;
   for (const data::SampleSet& part : parts) total += part.size();
   Reserve(&set, total, config.lidar.beams);

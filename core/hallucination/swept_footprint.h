@@ -16,9 +16,7 @@ namespace mirage::hallucination {
 class SweptFootprint {
  public:
   SweptFootprint() = default;
-  SweptFootprint(const geometry::Footprint& footprint, const Plan& plan) {
-    Reset(footprint, plan);
-  }
+  SweptFootprint(const geometry::Footprint& footprint, const Plan& plan) { Reset(footprint, plan); }
   // Rebuilds for a new plan, reusing memory.
   void Reset(const geometry::Footprint& footprint, const Plan& plan);
 
@@ -45,8 +43,8 @@ struct BeamExits {
 // connected run of intervals that contains the sensor. The continuous sweep between two
 // successive placements is their convex hull (to within the sagitta of the small turn between
 // them), so a beam that crosses both also covers the gap between their intervals; this closes
-// the notches that discrete placements leave at the outer edge of a turn. Holds scratch memory; reuse one
-// instance per thread.
+// the notches that discrete placements leave at the outer edge of a turn. Holds scratch memory;
+// reuse one instance per thread.
 class SweptFootprintCaster {
  public:
   explicit SweptFootprintCaster(const geometry::LidarSpec& lidar);

@@ -24,8 +24,8 @@ absl::Status Limits::Validate() const {
   if (!finite || v_min > 0.0 || v_max <= 0.0 || w_max <= 0.0 || linear_accel <= 0.0 ||
       angular_accel <= 0.0) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "robot limits need v_min <= 0 < v_max and positive w_max and accelerations, got v [",
-        v_min, ", ", v_max, "], w_max ", w_max, ", accel ", linear_accel, " / ", angular_accel));
+        "robot limits need v_min <= 0 < v_max and positive w_max and accelerations, got v [", v_min,
+        ", ", v_max, "], w_max ", w_max, ", accel ", linear_accel, " / ", angular_accel));
   }
   return absl::OkStatus();
 }

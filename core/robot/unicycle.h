@@ -14,11 +14,11 @@ struct Twist {
 
 // Velocity and acceleration limits of a differential-drive robot. Defaults: a Jackal.
 struct Limits {
-  double v_min = -0.5;          // m/s (reverse)
-  double v_max = 2.0;           // m/s
-  double w_max = 3.14;          // rad/s, symmetric
-  double linear_accel = 2.0;    // m/s^2, symmetric
-  double angular_accel = 6.0;   // rad/s^2, symmetric
+  double v_min = -0.5;         // m/s (reverse)
+  double v_max = 2.0;          // m/s
+  double w_max = 3.14;         // rad/s, symmetric
+  double linear_accel = 2.0;   // m/s^2, symmetric
+  double angular_accel = 6.0;  // rad/s^2, symmetric
 
   // The command clamped into the velocity bounds.
   Twist Clamp(Twist t) const;

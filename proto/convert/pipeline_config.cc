@@ -98,8 +98,7 @@ absl::Status Invalid(absl::string_view name, absl::string_view message) {
 
 }  // namespace
 
-absl::StatusOr<PipelineSettings> ParsePipelineConfig(absl::string_view text,
-                                                     absl::string_view name,
+absl::StatusOr<PipelineSettings> ParsePipelineConfig(absl::string_view text, absl::string_view name,
                                                      const PipelineSettings& defaults) {
   pb::PipelineConfig config;
   google::protobuf::TextFormat::Parser parser;

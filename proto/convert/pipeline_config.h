@@ -20,8 +20,7 @@ struct PipelineSettings {
 // Parses text-proto (mirage.config.v1.PipelineConfig) over 'defaults': present fields replace
 // defaults, absent ones keep them. Unknown fields and syntax errors are InvalidArgument with
 // 'name', line and column; the result is validated (InvalidArgument with the reason).
-absl::StatusOr<PipelineSettings> ParsePipelineConfig(absl::string_view text,
-                                                     absl::string_view name,
+absl::StatusOr<PipelineSettings> ParsePipelineConfig(absl::string_view text, absl::string_view name,
                                                      const PipelineSettings& defaults);
 
 // Reads and parses a config file; an empty path gives the validated defaults.

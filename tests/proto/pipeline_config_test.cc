@@ -69,18 +69,16 @@ TEST(PipelineConfigTest, InvalidValuesAreRejectedWithTheReason) {
       ParsePipelineConfig("lidar { range_max: -1 }", "cfg", PipelineSettings{});
   ASSERT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(Message(s.status()).find("cfg: lidar ranges"), std::string::npos) << s.status();
-  EXPECT_FALSE(
-      ParsePipelineConfig("exploration { v_max: 5 }", "cfg", PipelineSettings{}).ok());
+  EXPECT_FALSE(ParsePipelineConfig("exploration { v_max: 5 }", "cfg", PipelineSettings{}).ok());
   EXPECT_FALSE(ParsePipelineConfig("lidar { range_max: nan }", "cfg", PipelineSettings{}).ok());
   EXPECT_FALSE(
       ParsePipelineConfig("hallucination { sample_stride: 0 }", "cfg", PipelineSettings{}).ok());
 }
 
 TEST(PipelineConfigTest, MissingFileIsNotFound) {
-  EXPECT_EQ(LoadPipelineConfig("/nonexistent/pipeline.textproto", PipelineSettings{})
-                .status()
-                .code(),
-            absl::StatusCode::kNotFound);
+  EXPECT_EQ(
+      LoadPipelineConfig("/nonexistent/pipeline.textproto", PipelineSettings{}).status().code(),
+      absl::StatusCode::kNotFound);
 }
 
 TEST(PipelineConfigTest, TheShippedConfigParsesAndEqualsTheDefaults) {

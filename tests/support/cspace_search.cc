@@ -140,8 +140,8 @@ double CSpaceGrid::ShortestPath(geometry::Vec2 from, geometry::Vec2 to) const {
     for (int sa : {-1, 1}) {
       for (int sb : {-1, 1}) {
         for (bool swap : {false, true}) {
-          std::pair<int, int> m = swap ? std::make_pair(sb * b, sa * a)
-                                       : std::make_pair(sa * a, sb * b);
+          std::pair<int, int> m =
+              swap ? std::make_pair(sb * b, sa * a) : std::make_pair(sa * a, sb * b);
           if (std::find(moves.begin(), moves.end(), m) == moves.end()) moves.push_back(m);
         }
       }

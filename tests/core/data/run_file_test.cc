@@ -281,6 +281,24 @@ TEST(RunFileTest, OverwriteIsAtomicAndFailedWriteLeavesNothing) {
   EXPECT_THAT(ListDir(dir), ::testing::ElementsAre("run.mrg"));
 }
 
+TEST(RunFileTest, UnreadableRunsAreNotWritten) {
+  const ScopedTestDir scoped;
+  const std::string path = scoped.path() + "/run.mrg";
+  ASSERT_TRUE(WriteRunFile(path, SmallRun()).ok());
+  RecordedRun bad = SmallRun();
+  bad.records[1].pose.x = NAN;
+  absl::Status s = WriteRunFile(path, bad);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.message()), HasSubstr("non-finite"));
+  bad = SmallRun();
+  bad.records[2].t = bad.records[1].t;
+  EXPECT_EQ(WriteRunFile(path, bad).code(), absl::StatusCode::kInvalidArgument);
+  // The old file is still there and intact.
+  absl::StatusOr<RecordedRun> back = ReadRunFile(path);
+  ASSERT_TRUE(back.ok());
+  ExpectSameRun(SmallRun(), *back);
+}
+
 TEST(RunPayloadTest, CountMustAgreeWithTheBytes) {
   const RecordedRun run = SmallRun();
   const std::string payload = EncodeRunPayload(run);

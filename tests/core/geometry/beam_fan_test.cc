@@ -137,6 +137,25 @@ TEST(BeamFanTest, ForBeamsInSectorMatchesBruteForce) {
   }
 }
 
+TEST(BeamFanTest, ForBeamsInSectorAcceptsSectorsAnyTurnsAway) {
+  // The same sector shifted by whole turns selects the same beams.
+  const BeamFan fan(Specs().front());
+  common::Rng rng(2);
+  for (int trial = 0; trial < 500; ++trial) {
+    const double lo = rng.Uniform(-M_PI, M_PI) + 1e-4 * rng.Uniform();
+    const double hi = lo + rng.Uniform(0.0, 1.9 * M_PI);
+    const std::set<int> base = SectorBeams(fan, lo, hi);
+    for (int turns : {-3, -2, -1, 1, 2, 5}) {
+      const double shift = 2.0 * M_PI * turns;
+      ASSERT_EQ(SectorBeams(fan, lo + shift, hi + shift), base)
+          << "lo " << lo << " turns " << turns;
+    }
+  }
+  // The case that dropped beams before the shift: [6.06, 10.58] on the UST-10LX.
+  const BeamFan ust(LidarSpec::Ust10lx());
+  EXPECT_EQ(SectorBeams(ust, 6.06, 10.58), SectorBeams(ust, 6.06 - 2 * M_PI, 10.58 - 2 * M_PI));
+}
+
 TEST(BeamFanTest, ForBeamsInSectorEdgeCases) {
   const LidarSpec spec = LidarSpec::Ust10lx();
   const BeamFan fan(spec);

@@ -63,8 +63,8 @@ TEST_F(OptimalityTest, MostConstrainedOnlyPathIsThePlan) {
     testing::CSpaceGrid grid = GridAround(plan, 0.6);
     grid.AddOutside(scan.swept);
     grid.Inflate(half_width_ - shrink);
-    const double length = grid.ShortestPath(plan.poses.front().Position(),
-                                            plan.poses.back().Position());
+    const double length =
+        grid.ShortestPath(plan.poses.front().Position(), plan.poses.back().Position());
     ASSERT_TRUE(std::isfinite(length)) << "trial " << trial << ": the plan itself is blocked";
     EXPECT_GE(length, plan.Length() - Slack(plan, shrink)) << "trial " << trial;
     // The corridor is a few cells wide: grid moves overestimate by at most ~8%.
@@ -113,8 +113,8 @@ TEST_F(OptimalityTest, MinimalSetWithSampledObstaclesKeepsThePlanOptimal) {
       const double length = grid.ShortestPath(start, goal);
       ASSERT_TRUE(std::isfinite(length)) << "trial " << trial << ": the plan itself is blocked";
       EXPECT_GE(length, plan.Length() - Slack(plan, shrink))
-          << "trial " << trial << " scan " << k << ": a shortcut of "
-          << plan.Length() - length << " m exists";
+          << "trial " << trial << " scan " << k << ": a shortcut of " << plan.Length() - length
+          << " m exists";
     }
     // Control: with no obstacles at all the chord is a real shortcut for any curved plan, so
     // the check above is not vacuous.

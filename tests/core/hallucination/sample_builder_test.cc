@@ -112,8 +112,7 @@ TEST(SampleBuilderTest, RejectsRunsShorterThanAHorizonAndBadConfigs) {
   const data::RecordedRun longer = ShortExploration("d0.4", 20.0);
   HallucinationConfig bad;
   bad.lidar.mount = {1.0, 0.0, 0.0};  // outside the footprint
-  EXPECT_EQ(BuildSamples(longer, bad, 1, 1).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(BuildSamples(longer, bad, 1, 1).status().code(), absl::StatusCode::kInvalidArgument);
   HallucinationConfig asymmetric;
   asymmetric.lidar.mount = {0.0, 0.05, 0.0};
   EXPECT_FALSE(BuildSamples(longer, asymmetric, 1, 1).ok());
