@@ -27,7 +27,7 @@ int RunHallucinate(const HallucinateOptions& o) {
   if (!technique.ok()) return ReportError("hallucinate", technique.status());
   absl::StatusOr<data::RecordedRun> run = data::ReadRunFile(o.run);
   if (!run.ok()) return ReportError("hallucinate", run.status());
-  absl::StatusOr<proto_convert::PipelineSettings> settings = LoadSettings(run->dataset, o.config);
+  absl::StatusOr<proto_convert::PipelineSettings> settings = LoadSettings("", o.config);
   if (!settings.ok()) return ReportError("hallucinate", settings.status());
   hallucination::HallucinationConfig config = settings->hallucination;
   config.technique = *technique;

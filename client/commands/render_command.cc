@@ -58,7 +58,7 @@ render::HallucinationPanel MakePanel(const hallucination::HallucinationConfig& c
 int RunRender(const RenderCommandOptions& o) {
   absl::StatusOr<data::RecordedRun> run = data::ReadRunFile(o.run);
   if (!run.ok()) return ReportError("render", run.status());
-  absl::StatusOr<proto_convert::PipelineSettings> settings = LoadSettings(run->dataset, o.config);
+  absl::StatusOr<proto_convert::PipelineSettings> settings = LoadSettings("", o.config);
   if (!settings.ok()) return ReportError("render", settings.status());
   const hallucination::HallucinationConfig& config = settings->hallucination;
 

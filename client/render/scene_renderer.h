@@ -25,7 +25,8 @@ struct HallucinationPanel {
   std::string caption;                            // e.g. "sample 120 of d0.4 (t = 4.80 s)"
 };
 
-// Picture settings. The image holds the panels side by side, each panel_px square.
+// Picture settings. The image holds the panels side by side, each panel_px square, under a
+// title band of 6% of panel_px when there is a title.
 struct RenderOptions {
   int panel_px = 900;
   std::string title;
