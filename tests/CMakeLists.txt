@@ -4,6 +4,7 @@ include(GoogleTest)
 add_library(mirage_test_support STATIC
   support/cspace_search.cc
   support/swept_hulls.cc
+  support/temp_dir.cc
   support/test_plans.cc)
 add_library(mirage::test_support ALIAS mirage_test_support)
 target_include_directories(mirage_test_support PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,5 @@
 #include "core/common/atomic_file.h"
 
-#include <dirent.h>
-#include <ftw.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,49 +10,15 @@
 #include "absl/status/status.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/support/temp_dir.h"
 
 namespace mirage::common {
 namespace {
 
+using ::mirage::testing::ListDir;
+using ::mirage::testing::ScopedTestDir;
+
 using ::testing::HasSubstr;
-
-// A fresh directory under the test temp dir, unique per test, removed with its contents when
-// the test ends.
-class ScopedTestDir {
- public:
-  ScopedTestDir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = ::testing::TempDir();
-    if (path_.empty() || path_.back() != '/') path_ += '/';
-    path_ += std::string("atomic_file_test_") + info->name() + "_" + std::to_string(getpid());
-    Remove();
-    EXPECT_EQ(mkdir(path_.c_str(), 0755), 0) << path_;
-  }
-  ~ScopedTestDir() { Remove(); }
-  ScopedTestDir(const ScopedTestDir&) = delete;
-  ScopedTestDir& operator=(const ScopedTestDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  void Remove() const {
-    nftw(
-        path_.c_str(), [](const char* p, const struct stat*, int, FTW*) { return remove(p); }, 16,
-        FTW_DEPTH | FTW_PHYS);
-  }
-  std::string path_;
-};
-
-std::vector<std::string> ListDir(const std::string& dir) {
-  std::vector<std::string> names;
-  DIR* d = opendir(dir.c_str());
-  if (d == nullptr) return names;
-  while (dirent* e = readdir(d)) {
-    const std::string name = e->d_name;
-    if (name != "." && name != "..") names.push_back(name);
-  }
-  closedir(d);
-  return names;
-}
 
 bool Exists(const std::string& path) {
   struct stat st;

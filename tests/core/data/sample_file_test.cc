@@ -1,7 +1,5 @@
 #include "core/data/sample_file.h"
 
-#include <dirent.h>
-#include <ftw.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -24,58 +22,19 @@
 #include "core/data/sample_set.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/support/temp_dir.h"
 
 namespace mirage::data {
 namespace {
+
+using ::mirage::testing::ListDir;
+using ::mirage::testing::ScopedTestDir;
+using ::mirage::testing::Store;
 
 using ::testing::HasSubstr;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-// A fresh directory under the test temp dir, unique per test, removed with its contents when
-// the test ends.
-class ScopedTestDir {
- public:
-  ScopedTestDir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = ::testing::TempDir();
-    if (path_.empty() || path_.back() != '/') path_ += '/';
-    path_ += std::string("sample_file_test_") + info->name() + "_" + std::to_string(getpid());
-    Remove();
-    EXPECT_EQ(mkdir(path_.c_str(), 0755), 0) << path_;
-  }
-  ~ScopedTestDir() { Remove(); }
-  ScopedTestDir(const ScopedTestDir&) = delete;
-  ScopedTestDir& operator=(const ScopedTestDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  void Remove() const {
-    nftw(
-        path_.c_str(), [](const char* p, const struct stat*, int, FTW*) { return remove(p); }, 16,
-        FTW_DEPTH | FTW_PHYS);
-  }
-  std::string path_;
-};
-
-std::vector<std::string> ListDir(const std::string& dir) {
-  std::vector<std::string> names;
-  if (DIR* d = opendir(dir.c_str())) {
-    while (dirent* e = readdir(d)) {
-      if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) {
-        names.push_back(e->d_name);
-      }
-    }
-    closedir(d);
-  }
-  return names;
-}
-
-template <typename T>
-void Store(std::string* s, size_t offset, T v) {
-  std::memcpy(s->data() + offset, &v, sizeof(T));
-}
 
 geometry::LidarSpec SmallLidar() {
   geometry::LidarSpec l;
