@@ -41,3 +41,15 @@ mirage_library(hallucination
 # The per-beam slab loops vectorise only when the compiler may ignore floating-point traps;
 # Mirage never enables FP exceptions, so this changes no result.
 target_compile_options(mirage_hallucination PRIVATE -fno-trapping-math)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+mirage_library(nn
+  SOURCES
+    nn/activation.cc
+    nn/adam.cc
+    nn/backprop.cc
+    nn/mlp.cc
+    nn/model.cc
+    nn/thread_team.cc
+    nn/trainer.cc
+  DEPS mirage::data Eigen3::Eigen Threads::Threads)

@@ -1,6 +1,6 @@
 # Generated protobuf code and the proto <-> core conversions (the only place that knows both).
 
-add_library(mirage_proto STATIC mirage/config/v1/pipeline.proto)
+add_library(mirage_proto STATIC mirage/config/v1/pipeline.proto mirage/model/v1/model.proto)
 add_library(mirage::proto ALIAS mirage_proto)
 protobuf_generate(TARGET mirage_proto LANGUAGE cpp
                   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
@@ -10,5 +10,6 @@ target_link_libraries(mirage_proto PUBLIC protobuf::libprotobuf)
 
 mirage_library(proto_convert
   SOURCES
+    convert/model_file.cc
     convert/pipeline_config.cc
-  DEPS mirage::proto mirage::hallucination)
+  DEPS mirage::proto mirage::hallucination mirage::nn)

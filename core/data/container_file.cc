@@ -27,6 +27,8 @@ absl::string_view FileKindName(FileKind kind) {
       return "recorded run";
     case FileKind::kTrainingSamples:
       return "training samples";
+    case FileKind::kModel:
+      return "a model";
   }
   return "unknown kind";
 }
@@ -79,7 +81,8 @@ absl::StatusOr<FileKind> DetectContainerKind(absl::string_view name, absl::strin
                                                    kContainerVersion, ")"));
   }
   const auto kind = static_cast<FileKind>(Load<uint32_t>(h + 12));
-  if (kind != FileKind::kRecordedRun && kind != FileKind::kTrainingSamples) {
+  if (kind != FileKind::kRecordedRun && kind != FileKind::kTrainingSamples &&
+      kind != FileKind::kModel) {
     return absl::InvalidArgumentError(
         absl::StrCat(name, ": unknown file kind ", static_cast<uint32_t>(kind)));
   }

@@ -15,6 +15,7 @@ namespace mirage::data {
 enum class FileKind : uint32_t {
   kRecordedRun = 1,
   kTrainingSamples = 2,
+  kModel = 3,  // a trained network (payload: mirage.model.v1.Model)
 };
 
 absl::string_view FileKindName(FileKind kind);

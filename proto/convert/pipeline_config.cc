@@ -90,6 +90,22 @@ void ApplyHallucination(const pb::HallucinationConfig& m, hallucination::Halluci
   MIRAGE_APPLY(m, local_goal_distance_m, h->local_goal_distance_m);
 }
 
+void ApplyTrain(const pb::TrainConfig& m, nn::TrainConfig* t) {
+  if (m.hidden_size() > 0) t->hidden.assign(m.hidden().begin(), m.hidden().end());
+  MIRAGE_APPLY(m, leaky_slope, t->leaky_slope);
+  MIRAGE_APPLY(m, use_velocity, t->use_velocity);
+  MIRAGE_APPLY(m, batch_size, t->batch_size);
+  MIRAGE_APPLY(m, learning_rate, t->learning_rate);
+  MIRAGE_APPLY(m, lr_decay, t->lr_decay);
+  MIRAGE_APPLY(m, lr_patience, t->lr_patience);
+  MIRAGE_APPLY(m, min_learning_rate, t->min_learning_rate);
+  MIRAGE_APPLY(m, max_epochs, t->max_epochs);
+  MIRAGE_APPLY(m, early_stop_patience, t->early_stop_patience);
+  MIRAGE_APPLY(m, val_fraction, t->val_fraction);
+  MIRAGE_APPLY(m, val_block_records, t->val_block_records);
+  MIRAGE_APPLY(m, range_noise_m, t->range_noise_m);
+}
+
 #undef MIRAGE_APPLY
 
 absl::Status Invalid(absl::string_view name, absl::string_view message) {
@@ -113,8 +129,10 @@ absl::StatusOr<PipelineSettings> ParsePipelineConfig(absl::string_view text, abs
   ApplyLidar(config.lidar(), &s.hallucination.lidar);
   ApplyExploration(config.exploration(), &s.exploration);
   ApplyHallucination(config.hallucination(), &s.hallucination);
+  ApplyTrain(config.train(), &s.train);
   if (absl::Status st = s.exploration.Validate(); !st.ok()) return Invalid(name, st.message());
   if (absl::Status st = s.hallucination.Validate(); !st.ok()) return Invalid(name, st.message());
+  if (absl::Status st = s.train.Validate(); !st.ok()) return Invalid(name, st.message());
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include "absl/strings/string_view.h"
 #include "core/data/exploration.h"
 #include "core/hallucination/hallucination_config.h"
+#include "core/nn/trainer.h"
 
 namespace mirage::proto_convert {
 
@@ -15,6 +16,7 @@ namespace mirage::proto_convert {
 struct PipelineSettings {
   data::ExplorationConfig exploration;
   hallucination::HallucinationConfig hallucination;
+  nn::TrainConfig train;  // seed and threads come from the command line
 };
 
 // Parses text-proto (mirage.config.v1.PipelineConfig) over 'defaults': present fields replace

@@ -1,0 +1,86 @@
+#include "core/nn/model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace mirage::nn {
+namespace {
+
+bool Finite(const Eigen::MatrixXf& m) { return m.allFinite(); }
+
+}  // namespace
+
+absl::Status Model::Validate() const {
+  if (absl::Status s = encoding.lidar.Validate(); !s.ok()) return s;
+  const Architecture& arch = mlp.architecture();
+  if (absl::Status s = arch.Validate(); !s.ok()) return s;
+  if (arch.inputs != encoding.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("network takes ", arch.inputs,
+                                                   " inputs but the encoding gives ",
+                                                   encoding.size()));
+  }
+  if (arch.outputs() != 2) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("network must output (v, w), it has ", arch.outputs(), " outputs"));
+  }
+  int fan_in = arch.inputs;
+  if (mlp.weights().size() != arch.layers.size() || mlp.biases().size() != arch.layers.size()) {
+    return absl::InvalidArgumentError("weights do not match the number of layers");
+  }
+  for (size_t l = 0; l < arch.layers.size(); ++l) {
+    const Eigen::MatrixXf& w = mlp.weights()[l];
+    if (w.rows() != arch.layers[l].units || w.cols() != fan_in ||
+        mlp.biases()[l].size() != arch.layers[l].units) {
+      return absl::InvalidArgumentError(absl::StrCat("layer ", l, " weights are ", w.rows(), "x",
+                                                     w.cols(), ", expected ",
+                                                     arch.layers[l].units, "x", fan_in));
+    }
+    if (!Finite(w) || !mlp.biases()[l].allFinite()) {
+      return absl::InvalidArgumentError(absl::StrCat("layer ", l, " has non-finite weights"));
+    }
+    fan_in = arch.layers[l].units;
+  }
+  if (input_mean.size() != arch.inputs || input_std.size() != arch.inputs ||
+      output_mean.size() != 2 || output_std.size() != 2) {
+    return absl::InvalidArgumentError("normalisation sizes do not match the network");
+  }
+  if (!input_mean.allFinite() || !input_std.allFinite() || !output_mean.allFinite() ||
+      !output_std.allFinite() || (input_std.array() <= 0.0f).any() ||
+      (output_std.array() <= 0.0f).any()) {
+    return absl::InvalidArgumentError("normalisation must be finite with positive std");
+  }
+  return absl::OkStatus();
+}
+
+void EncodeInput(const Model& model, const float* ranges, geometry::Vec2 goal,
+                 robot::Twist velocity, float* x) {
+  const InputEncoding& e = model.encoding;
+  const auto lo = static_cast<float>(e.lidar.range_min);
+  const auto hi = static_cast<float>(e.lidar.range_max);
+  const int beams = e.lidar.beams;
+  const float* mean = model.input_mean.data();
+  const float* std = model.input_std.data();
+  for (int i = 0; i < beams; ++i) x[i] = (std::clamp(ranges[i], lo, hi) - mean[i]) / std[i];
+  int k = beams;
+  x[k] = (static_cast<float>(goal.x) - mean[k]) / std[k];
+  ++k;
+  x[k] = (static_cast<float>(goal.y) - mean[k]) / std[k];
+  ++k;
+  if (e.use_velocity) {
+    x[k] = (static_cast<float>(velocity.v) - mean[k]) / std[k];
+    ++k;
+    x[k] = (static_cast<float>(velocity.w) - mean[k]) / std[k];
+  }
+}
+
+robot::Twist Predictor::Predict(const float* ranges, geometry::Vec2 goal,
+                                robot::Twist velocity) {
+  EncodeInput(model_, ranges, goal, velocity, x_.data());
+  model_.mlp.Forward(x_, &y_, &scratch_);
+  return {y_(0, 0) * model_.output_std(0) + model_.output_mean(0),
+          y_(1, 0) * model_.output_std(1) + model_.output_mean(1)};
+}
+
+}  // namespace mirage::nn

@@ -1,0 +1,310 @@
+#include "core/nn/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "core/common/rng.h"
+#include "core/common/version.h"
+#include "core/nn/adam.h"
+#include "core/nn/backprop.h"
+#include "core/nn/thread_team.h"
+
+namespace mirage::nn {
+namespace {
+
+constexpr size_t kNoisePoolSize = size_t{1} << 20;  // N(0, sigma) values shared by all samples
+constexpr size_t kValidationChunk = 2048;
+
+// Indices of the training and validation samples.
+struct Split {
+  std::vector<uint32_t> train, val;
+};
+
+Split SplitByBlocks(const data::SampleSet& s, const TrainConfig& c) {
+  Split split;
+  const uint64_t seed = common::Rng::DeriveSeed(c.seed, 0x51);
+  for (uint32_t i = 0; i < s.size(); ++i) {
+    const uint64_t block = s.source[i] / static_cast<uint32_t>(c.val_block_records);
+    const bool val = common::Rng(common::Rng::DeriveSeed(seed, block)).Uniform() < c.val_fraction;
+    (val ? split.val : split.train).push_back(i);
+  }
+  return split;
+}
+
+// Per-feature mean and standard deviation over 'indices' (std floored at 1e-3).
+void FitNormalisation(const data::SampleSet& s, const std::vector<uint32_t>& indices,
+                      Model* model) {
+  const int beams = s.lidar.beams;
+  const int n_in = model->encoding.size();
+  std::vector<double> sum(n_in, 0.0), sq(n_in, 0.0), out_sum(2, 0.0), out_sq(2, 0.0);
+  std::vector<float> x(n_in);
+  for (uint32_t j : indices) {
+    const float* r = s.Scan(j);
+    for (int b = 0; b < beams; ++b) x[b] = r[b];
+    x[beams] = s.goal[2 * j];
+    x[beams + 1] = s.goal[2 * j + 1];
+    if (model->encoding.use_velocity) {
+      x[beams + 2] = s.velocity[2 * j];
+      x[beams + 3] = s.velocity[2 * j + 1];
+    }
+    for (int k = 0; k < n_in; ++k) {
+      sum[k] += x[k];
+      sq[k] += static_cast<double>(x[k]) * x[k];
+    }
+    for (int k = 0; k < 2; ++k) {
+      out_sum[k] += s.action[2 * j + k];
+      out_sq[k] += static_cast<double>(s.action[2 * j + k]) * s.action[2 * j + k];
+    }
+  }
+  const auto n = static_cast<double>(indices.size());
+  auto fill = [n](const std::vector<double>& a, const std::vector<double>& b, Eigen::VectorXf* mean,
+                  Eigen::VectorXf* std) {
+    mean->resize(static_cast<Eigen::Index>(a.size()));
+    std->resize(static_cast<Eigen::Index>(a.size()));
+    for (size_t k = 0; k < a.size(); ++k) {
+      const double m = a[k] / n;
+      const double var = std::max(0.0, b[k] / n - m * m);
+      (*mean)(k) = static_cast<float>(m);
+      (*std)(k) = static_cast<float>(std::max(std::sqrt(var), 1e-3));
+    }
+  };
+  fill(sum, sq, &model->input_mean, &model->input_std);
+  fill(out_sum, out_sq, &model->output_mean, &model->output_std);
+}
+
+// One sample as a normalised input column (with range noise when 'noise' is given) and target.
+void EncodeSample(const data::SampleSet& s, uint32_t j, const Model& model, const float* noise,
+                  float* ranges_scratch, float* x, float* t) {
+  const float* r = s.Scan(j);
+  if (noise != nullptr) {
+    for (int b = 0; b < s.lidar.beams; ++b) ranges_scratch[b] = r[b] + noise[b];
+    r = ranges_scratch;
+  }
+  EncodeInput(model, r, {s.goal[2 * j], s.goal[2 * j + 1]},
+              {s.velocity[2 * j], s.velocity[2 * j + 1]}, x);
+  for (int k = 0; k < 2; ++k) {
+    t[k] = (s.action[2 * j + k] - model.output_mean(k)) / model.output_std(k);
+  }
+}
+
+// What each thread of the team owns.
+struct Worker {
+  Eigen::MatrixXf x, target, dy;
+  std::vector<float> ranges;
+  Backprop backprop;
+  MlpGradients grads;
+  double squared_error = 0.0;
+  explicit Worker(const Mlp& mlp) : grads(mlp) {}
+};
+
+std::string DatasetOf(const std::string& provenance) {
+  const size_t at = provenance.find("dataset=");
+  if (at == std::string::npos) return "";
+  const size_t from = at + 8;
+  return provenance.substr(from, provenance.find(' ', from) - from);
+}
+
+}  // namespace
+
+absl::Status TrainConfig::Validate() const {
+  if (hidden.empty() || hidden.size() > 8) {
+    return absl::InvalidArgumentError("train: 'hidden' needs 1 to 8 layers");
+  }
+  for (int h : hidden) {
+    if (h < 1 || h > 4096) return absl::InvalidArgumentError("train: hidden units in [1, 4096]");
+  }
+  if (batch_size < 1 || batch_size > 65536) {
+    return absl::InvalidArgumentError(absl::StrCat("train: batch_size in [1, 65536], got ",
+                                                   batch_size));
+  }
+  if (!(learning_rate > 0.0 && learning_rate < 1.0 && lr_decay > 0.0 && lr_decay <= 1.0 &&
+        min_learning_rate > 0.0 && min_learning_rate <= learning_rate)) {
+    return absl::InvalidArgumentError(
+        "train: need 0 < min_learning_rate <= learning_rate < 1 and lr_decay in (0, 1]");
+  }
+  if (max_epochs < 1 || max_epochs > 10000 || lr_patience < 1 || early_stop_patience < 1) {
+    return absl::InvalidArgumentError(
+        "train: max_epochs in [1, 10000], lr_patience and early_stop_patience >= 1");
+  }
+  if (!(val_fraction > 0.0 && val_fraction < 1.0) || val_block_records < 1) {
+    return absl::InvalidArgumentError("train: val_fraction in (0, 1), val_block_records >= 1");
+  }
+  if (!(range_noise_m >= 0.0 && range_noise_m < 1.0) || threads < 1 || threads > 64 ||
+      !(leaky_slope >= 0.0f && leaky_slope <= 1.0f)) {
+    return absl::InvalidArgumentError(
+        "train: range_noise_m in [0, 1), threads in [1, 64], leaky_slope in [0, 1]");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<TrainResult> Train(const data::SampleSet& samples, const TrainConfig& config,
+                                  const std::string& name, const TrainProgressFn& progress) {
+  if (absl::Status s = config.Validate(); !s.ok()) return s;
+  const Split split = SplitByBlocks(samples, config);
+  if (split.train.size() < static_cast<size_t>(config.batch_size) || split.val.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "too few samples to train: ", split.train.size(), " for training (batch ",
+        config.batch_size, ") and ", split.val.size(), " for validation"));
+  }
+
+  TrainResult result;
+  Model& model = result.model;
+  model.name = name;
+  model.encoding.lidar = samples.lidar;
+  model.encoding.use_velocity = config.use_velocity;
+  Architecture arch;
+  arch.inputs = model.encoding.size();
+  arch.leaky_slope = config.leaky_slope;
+  arch.layers.clear();
+  for (int h : config.hidden) arch.layers.push_back({h, Activation::kLeakyRelu});
+  arch.layers.push_back({2, Activation::kIdentity});
+  model.mlp = Mlp(arch);
+  model.mlp.Initialize(common::Rng::DeriveSeed(config.seed, 0x1417));
+  FitNormalisation(samples, split.train, &model);
+
+  // Range noise: one pool of N(0, sigma) values; each sample reads a random window of it.
+  std::vector<float> noise_pool(kNoisePoolSize);
+  {
+    common::Rng rng(common::Rng::DeriveSeed(config.seed, 0x2017));
+    for (float& v : noise_pool) v = static_cast<float>(config.range_noise_m * rng.Normal());
+  }
+  const bool noisy = config.range_noise_m > 0.0;
+  const int beams = samples.lidar.beams;
+  const int n_in = arch.inputs;
+
+  ThreadTeam team(config.threads);
+  std::vector<Worker> workers(config.threads, Worker(model.mlp));
+  for (Worker& w : workers) w.ranges.resize(beams);
+  Adam adam(model.mlp);
+  Mlp best = model.mlp;
+  double best_val = std::numeric_limits<double>::infinity();
+  double lr = config.learning_rate;
+  int since_best = 0, since_lr_change = 0;
+
+  std::vector<uint32_t> order = split.train;
+  const size_t batches = order.size() / config.batch_size;  // the remainder is dropped
+  const auto clock_start = std::chrono::steady_clock::now();
+
+  // Validation loss (normalised MSE) of the current weights.
+  auto validate = [&]() {
+    double sse = 0.0;
+    for (size_t from = 0; from < split.val.size(); from += kValidationChunk) {
+      const size_t count = std::min(kValidationChunk, split.val.size() - from);
+      team.Run([&](int t) {
+        Worker& w = workers[t];
+        const size_t lo = from + count * t / workers.size();
+        const size_t hi = from + count * (t + 1) / workers.size();
+        const auto cols = static_cast<Eigen::Index>(hi - lo);
+        w.x.resize(n_in, cols);
+        w.target.resize(2, cols);
+        for (size_t k = lo; k < hi; ++k) {
+          EncodeSample(samples, split.val[k], model, nullptr, nullptr,
+                       w.x.col(static_cast<Eigen::Index>(k - lo)).data(),
+                       w.target.col(static_cast<Eigen::Index>(k - lo)).data());
+        }
+        const Eigen::MatrixXf& y = w.backprop.Forward(model.mlp, w.x);
+        w.squared_error = (y - w.target).squaredNorm();
+      });
+      for (const Worker& w : workers) sse += w.squared_error;
+    }
+    return sse / (2.0 * static_cast<double>(split.val.size()));
+  };
+
+  for (int epoch = 1; epoch <= config.max_epochs; ++epoch) {
+    const auto epoch_start = std::chrono::steady_clock::now();
+    common::Rng shuffle(common::Rng::DeriveSeed(config.seed, 1000 + epoch));
+    for (size_t i = order.size(); i > 1; --i) {
+      std::swap(order[i - 1], order[static_cast<size_t>(shuffle.UniformInt(0, i - 1))]);
+    }
+    double loss_sum = 0.0;
+    const uint64_t noise_seed = common::Rng::DeriveSeed(config.seed, 5000 + epoch);
+    for (size_t b = 0; b < batches; ++b) {
+      const size_t base = b * config.batch_size;
+      team.Run([&](int t) {
+        Worker& w = workers[t];
+        const size_t lo = base + config.batch_size * t / workers.size();
+        const size_t hi = base + config.batch_size * (t + 1) / workers.size();
+        const auto cols = static_cast<Eigen::Index>(hi - lo);
+        w.x.resize(n_in, cols);
+        w.target.resize(2, cols);
+        for (size_t k = lo; k < hi; ++k) {
+          const uint32_t j = order[k];
+          const float* noise = nullptr;
+          if (noisy) {
+            common::Rng pick(common::Rng::DeriveSeed(noise_seed, j));
+            noise = noise_pool.data() + pick.UniformInt(0, kNoisePoolSize - beams);
+          }
+          EncodeSample(samples, j, model, noise, w.ranges.data(),
+                       w.x.col(static_cast<Eigen::Index>(k - lo)).data(),
+                       w.target.col(static_cast<Eigen::Index>(k - lo)).data());
+        }
+        w.grads.SetZero();
+        const Eigen::MatrixXf& y = w.backprop.Forward(model.mlp, w.x);
+        w.squared_error = MeanSquaredError(y, w.target, &w.dy, 2.0 * config.batch_size) *
+                          static_cast<double>(y.size());
+        w.backprop.Backward(model.mlp, w.x, &w.dy, &w.grads);
+      });
+      double sse = 0.0;
+      for (size_t t = 0; t < workers.size(); ++t) {
+        sse += workers[t].squared_error;
+        if (t > 0) workers[0].grads.Add(workers[t].grads);
+      }
+      adam.Step(workers[0].grads, lr, &model.mlp);
+      loss_sum += sse / (2.0 * config.batch_size);
+      if (progress && (b % 64 == 0)) progress({epoch, config.max_epochs, b, batches, nullptr});
+    }
+
+    EpochStats stats;
+    stats.epoch = epoch;
+    stats.train_loss = loss_sum / static_cast<double>(std::max<size_t>(batches, 1));
+    stats.val_loss = validate();
+    stats.learning_rate = lr;
+    stats.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
+    result.history.epochs.push_back(stats);
+    if (progress) progress({epoch, config.max_epochs, batches, batches, &stats});
+
+    if (stats.val_loss < best_val * (1.0 - 1e-4)) {
+      best_val = stats.val_loss;
+      best = model.mlp;
+      result.history.best_epoch = epoch;
+      since_best = 0;
+      since_lr_change = 0;
+    } else {
+      ++since_best;
+      ++since_lr_change;
+      if (since_best >= config.early_stop_patience) {
+        result.history.stopped_early = epoch < config.max_epochs;
+        break;
+      }
+      if (since_lr_change >= config.lr_patience && lr > config.min_learning_rate) {
+        lr = std::max(config.min_learning_rate, lr * config.lr_decay);
+        since_lr_change = 0;
+      }
+    }
+  }
+
+  model.mlp = best;
+  const EpochStats& kept = result.history.epochs[result.history.best_epoch - 1];
+  Provenance& p = model.provenance;
+  p.technique = samples.technique;
+  p.dataset = DatasetOf(samples.provenance);
+  p.samples = samples.provenance;
+  p.seed = config.seed;
+  p.epochs = static_cast<int>(result.history.epochs.size());
+  p.best_epoch = result.history.best_epoch;
+  p.train_loss = kept.train_loss;
+  p.val_loss = kept.val_loss;
+  p.train_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  p.threads = config.threads;
+  p.train_samples = static_cast<int64_t>(split.train.size());
+  p.val_samples = static_cast<int64_t>(split.val.size());
+  p.code_version = kMirageVersion;
+  return result;
+}
+
+}  // namespace mirage::nn
