@@ -12,6 +12,14 @@ endif()
 option(MIRAGE_WERROR "Treat compiler warnings as errors" OFF)
 option(MIRAGE_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(MIRAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+# The CPU the binaries are built for. Eigen is header-only, so every translation unit must agree
+# on the vector width: the flag applies project-wide. "native" (default) uses all of the build
+# machine's instructions (AVX-512 on the project's machines: 3-4x faster training); pass
+# x86-64-v3 (AVX2 + FMA) or an empty value for binaries that run on older CPUs.
+set(MIRAGE_ARCH "native" CACHE STRING "Target CPU for -march (empty: compiler default)")
+if(MIRAGE_ARCH)
+  add_compile_options(-march=${MIRAGE_ARCH})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(MirageWarnings)

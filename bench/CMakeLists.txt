@@ -8,3 +8,4 @@ endfunction()
 
 mirage_benchmark(ray_cast_bench ray_cast_bench.cc DEPS mirage::geometry)
 mirage_benchmark(hallucination_bench hallucination_bench.cc DEPS mirage::hallucination)
+mirage_benchmark(nn_bench nn_bench.cc DEPS mirage::nn)

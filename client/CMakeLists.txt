@@ -2,6 +2,8 @@
 mirage_library(render
   SOURCES
     render/canvas.cc
+    render/image_file.cc
+    render/learning_curve.cc
     render/legend.cc
     render/panel_layout.cc
     render/panel_painter.cc
@@ -20,6 +22,7 @@ mirage_library(commands
     commands/inspect_command.cc
     commands/progress.cc
     commands/render_command.cc
+    commands/train_command.cc
   DEPS mirage::render mirage::proto_convert CLI11::CLI11)
 
 add_executable(mirage mirage_main.cc)

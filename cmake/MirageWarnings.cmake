@@ -2,6 +2,11 @@
 function(mirage_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion -Wnon-virtual-dtor)
+  if(MIRAGE_ARCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's own AVX-512 intrinsics start from _mm512_undefined_ps() and warn about it in every
+    # caller (GCC bug 105593); Eigen's vectorised code reaches them as soon as -march has AVX-512.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   if(MIRAGE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -51,5 +51,6 @@ mirage_library(nn
     nn/mlp.cc
     nn/model.cc
     nn/thread_team.cc
+    nn/training_step.cc
     nn/trainer.cc
   DEPS mirage::data Eigen3::Eigen Threads::Threads)

@@ -4,11 +4,12 @@ include(GoogleTest)
 add_library(mirage_test_support STATIC
   support/cspace_search.cc
   support/swept_hulls.cc
+  support/synthetic_samples.cc
   support/temp_dir.cc
   support/test_plans.cc)
 add_library(mirage::test_support ALIAS mirage_test_support)
 target_include_directories(mirage_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mirage_test_support PUBLIC mirage::hallucination GTest::gtest)
+target_link_libraries(mirage_test_support PUBLIC mirage::hallucination mirage::nn GTest::gtest)
 mirage_set_warnings(mirage_test_support)
 
 # mirage_test(<name> <source> DEPS ...): one gtest binary, its tests registered with CTest.
@@ -43,8 +44,12 @@ mirage_test(range_sampler_test core/hallucination/range_sampler_test.cc
 mirage_test(optimality_test core/hallucination/optimality_test.cc DEPS mirage::hallucination)
 mirage_test(sample_builder_test core/hallucination/sample_builder_test.cc
             DEPS mirage::hallucination)
+mirage_test(backprop_test core/nn/backprop_test.cc DEPS mirage::nn)
+mirage_test(trainer_test core/nn/trainer_test.cc DEPS mirage::nn)
 mirage_test(pipeline_config_test proto/pipeline_config_test.cc DEPS mirage::proto_convert)
+mirage_test(model_file_test proto/model_file_test.cc DEPS mirage::proto_convert)
 mirage_test(scene_renderer_test client/scene_renderer_test.cc DEPS mirage::render)
+mirage_test(learning_curve_test client/learning_curve_test.cc DEPS mirage::render)
 
 # End-to-end: the real `mirage` binary, run as a user would.
 add_test(NAME cli_end_to_end

@@ -11,6 +11,7 @@ void RegisterCollect(CLI::App* app, int* exit_code);
 void RegisterHallucinate(CLI::App* app, int* exit_code);
 void RegisterRender(CLI::App* app, int* exit_code);
 void RegisterInspect(CLI::App* app, int* exit_code);
+void RegisterTrain(CLI::App* app, int* exit_code);
 
 }  // namespace mirage::client
 

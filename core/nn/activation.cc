@@ -23,8 +23,8 @@ absl::StatusOr<Activation> ParseActivation(const std::string& name) {
        {Activation::kIdentity, Activation::kRelu, Activation::kLeakyRelu, Activation::kTanh}) {
     if (name == ActivationName(a)) return a;
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      "unknown activation '", name, "': expected identity, relu, leaky_relu or tanh"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown activation '", name, "': expected identity, relu, leaky_relu or tanh"));
 }
 
 void Activate(Activation a, float slope, Eigen::Ref<Eigen::MatrixXf> z) {

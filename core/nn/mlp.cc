@@ -19,8 +19,8 @@ size_t Architecture::ParameterCount() const {
 
 absl::Status Architecture::Validate() const {
   if (inputs < 1 || inputs > 100000) {
-    return absl::InvalidArgumentError(absl::StrCat("network inputs must be in [1, 100000], got ",
-                                                   inputs));
+    return absl::InvalidArgumentError(
+        absl::StrCat("network inputs must be in [1, 100000], got ", inputs));
   }
   if (layers.empty() || layers.size() > 16) {
     return absl::InvalidArgumentError(
@@ -28,8 +28,8 @@ absl::Status Architecture::Validate() const {
   }
   for (size_t i = 0; i < layers.size(); ++i) {
     if (layers[i].units < 1 || layers[i].units > 4096) {
-      return absl::InvalidArgumentError(absl::StrCat("layer ", i, " units must be in [1, 4096], got ",
-                                                     layers[i].units));
+      return absl::InvalidArgumentError(
+          absl::StrCat("layer ", i, " units must be in [1, 4096], got ", layers[i].units));
     }
     const int a = static_cast<int>(layers[i].activation);
     if (a < 0 || a > 3) {

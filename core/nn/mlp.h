@@ -19,9 +19,8 @@ struct LayerSpec {
 // A multilayer perceptron's shape. Default: the authors' 722 -> 256 -> 256 -> 2 with leaky ReLU.
 struct Architecture {
   int inputs = 722;
-  std::vector<LayerSpec> layers = {{256, Activation::kLeakyRelu},
-                                   {256, Activation::kLeakyRelu},
-                                   {2, Activation::kIdentity}};
+  std::vector<LayerSpec> layers = {
+      {256, Activation::kLeakyRelu}, {256, Activation::kLeakyRelu}, {2, Activation::kIdentity}};
   float leaky_slope = 0.01f;
 
   int outputs() const { return layers.empty() ? inputs : layers.back().units; }

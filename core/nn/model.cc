@@ -17,9 +17,8 @@ absl::Status Model::Validate() const {
   const Architecture& arch = mlp.architecture();
   if (absl::Status s = arch.Validate(); !s.ok()) return s;
   if (arch.inputs != encoding.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("network takes ", arch.inputs,
-                                                   " inputs but the encoding gives ",
-                                                   encoding.size()));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "network takes ", arch.inputs, " inputs but the encoding gives ", encoding.size()));
   }
   if (arch.outputs() != 2) {
     return absl::InvalidArgumentError(
@@ -34,8 +33,8 @@ absl::Status Model::Validate() const {
     if (w.rows() != arch.layers[l].units || w.cols() != fan_in ||
         mlp.biases()[l].size() != arch.layers[l].units) {
       return absl::InvalidArgumentError(absl::StrCat("layer ", l, " weights are ", w.rows(), "x",
-                                                     w.cols(), ", expected ",
-                                                     arch.layers[l].units, "x", fan_in));
+                                                     w.cols(), ", expected ", arch.layers[l].units,
+                                                     "x", fan_in));
     }
     if (!Finite(w) || !mlp.biases()[l].allFinite()) {
       return absl::InvalidArgumentError(absl::StrCat("layer ", l, " has non-finite weights"));
@@ -75,8 +74,7 @@ void EncodeInput(const Model& model, const float* ranges, geometry::Vec2 goal,
   }
 }
 
-robot::Twist Predictor::Predict(const float* ranges, geometry::Vec2 goal,
-                                robot::Twist velocity) {
+robot::Twist Predictor::Predict(const float* ranges, geometry::Vec2 goal, robot::Twist velocity) {
   EncodeInput(model_, ranges, goal, velocity, x_.data());
   model_.mlp.Forward(x_, &y_, &scratch_);
   return {y_(0, 0) * model_.output_std(0) + model_.output_mean(0),

@@ -26,18 +26,18 @@ struct InputEncoding {
 // Where a model came from (stored in its file).
 struct Provenance {
   data::Technique technique = data::Technique::kMinimal;
-  std::string dataset;         // e.g. "d1.0"
-  std::string samples;         // the sample file's provenance line
+  std::string dataset;  // e.g. "d1.0"
+  std::string samples;  // the sample file's provenance line
   uint64_t seed = 0;
-  int epochs = 0;              // run
-  int best_epoch = 0;          // whose weights these are
-  double train_loss = 0.0;     // at best_epoch, normalised MSE
+  int epochs = 0;           // run
+  int best_epoch = 0;       // whose weights these are
+  double train_loss = 0.0;  // at best_epoch, normalised MSE
   double val_loss = 0.0;
   double train_seconds = 0.0;
   int threads = 0;
   int64_t train_samples = 0;
   int64_t val_samples = 0;
-  std::string code_version;    // Mirage version that trained it
+  std::string code_version;  // Mirage version that trained it
 };
 
 // A trained planner network: encoding, normalisation, weights and provenance. Inputs are

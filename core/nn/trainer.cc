@@ -8,9 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/rng.h"
 #include "core/common/version.h"
-#include "core/nn/adam.h"
-#include "core/nn/backprop.h"
-#include "core/nn/thread_team.h"
+#include "core/nn/training_step.h"
 
 namespace mirage::nn {
 namespace {
@@ -90,16 +88,6 @@ void EncodeSample(const data::SampleSet& s, uint32_t j, const Model& model, cons
   }
 }
 
-// What each thread of the team owns.
-struct Worker {
-  Eigen::MatrixXf x, target, dy;
-  std::vector<float> ranges;
-  Backprop backprop;
-  MlpGradients grads;
-  double squared_error = 0.0;
-  explicit Worker(const Mlp& mlp) : grads(mlp) {}
-};
-
 std::string DatasetOf(const std::string& provenance) {
   const size_t at = provenance.find("dataset=");
   if (at == std::string::npos) return "";
@@ -117,8 +105,8 @@ absl::Status TrainConfig::Validate() const {
     if (h < 1 || h > 4096) return absl::InvalidArgumentError("train: hidden units in [1, 4096]");
   }
   if (batch_size < 1 || batch_size > 65536) {
-    return absl::InvalidArgumentError(absl::StrCat("train: batch_size in [1, 65536], got ",
-                                                   batch_size));
+    return absl::InvalidArgumentError(
+        absl::StrCat("train: batch_size in [1, 65536], got ", batch_size));
   }
   if (!(learning_rate > 0.0 && learning_rate < 1.0 && lr_decay > 0.0 && lr_decay <= 1.0 &&
         min_learning_rate > 0.0 && min_learning_rate <= learning_rate)) {
@@ -145,9 +133,9 @@ absl::StatusOr<TrainResult> Train(const data::SampleSet& samples, const TrainCon
   if (absl::Status s = config.Validate(); !s.ok()) return s;
   const Split split = SplitByBlocks(samples, config);
   if (split.train.size() < static_cast<size_t>(config.batch_size) || split.val.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "too few samples to train: ", split.train.size(), " for training (batch ",
-        config.batch_size, ") and ", split.val.size(), " for validation"));
+    return absl::InvalidArgumentError(absl::StrCat("too few samples to train: ", split.train.size(),
+                                                   " for training (batch ", config.batch_size,
+                                                   ") and ", split.val.size(), " for validation"));
   }
 
   TrainResult result;
@@ -175,10 +163,8 @@ absl::StatusOr<TrainResult> Train(const data::SampleSet& samples, const TrainCon
   const int beams = samples.lidar.beams;
   const int n_in = arch.inputs;
 
-  ThreadTeam team(config.threads);
-  std::vector<Worker> workers(config.threads, Worker(model.mlp));
-  for (Worker& w : workers) w.ranges.resize(beams);
-  Adam adam(model.mlp);
+  TrainingStep step(&model.mlp, config.threads);
+  std::vector<float> noisy_ranges(beams);
   Mlp best = model.mlp;
   double best_val = std::numeric_limits<double>::infinity();
   double lr = config.learning_rate;
@@ -187,28 +173,21 @@ absl::StatusOr<TrainResult> Train(const data::SampleSet& samples, const TrainCon
   std::vector<uint32_t> order = split.train;
   const size_t batches = order.size() / config.batch_size;  // the remainder is dropped
   const auto clock_start = std::chrono::steady_clock::now();
+  Eigen::MatrixXf x, target;
 
   // Validation loss (normalised MSE) of the current weights.
   auto validate = [&]() {
     double sse = 0.0;
     for (size_t from = 0; from < split.val.size(); from += kValidationChunk) {
       const size_t count = std::min(kValidationChunk, split.val.size() - from);
-      team.Run([&](int t) {
-        Worker& w = workers[t];
-        const size_t lo = from + count * t / workers.size();
-        const size_t hi = from + count * (t + 1) / workers.size();
-        const auto cols = static_cast<Eigen::Index>(hi - lo);
-        w.x.resize(n_in, cols);
-        w.target.resize(2, cols);
-        for (size_t k = lo; k < hi; ++k) {
-          EncodeSample(samples, split.val[k], model, nullptr, nullptr,
-                       w.x.col(static_cast<Eigen::Index>(k - lo)).data(),
-                       w.target.col(static_cast<Eigen::Index>(k - lo)).data());
-        }
-        const Eigen::MatrixXf& y = w.backprop.Forward(model.mlp, w.x);
-        w.squared_error = (y - w.target).squaredNorm();
-      });
-      for (const Worker& w : workers) sse += w.squared_error;
+      x.resize(n_in, static_cast<Eigen::Index>(count));
+      target.resize(2, static_cast<Eigen::Index>(count));
+      for (size_t k = 0; k < count; ++k) {
+        EncodeSample(samples, split.val[from + k], model, nullptr, nullptr,
+                     x.col(static_cast<Eigen::Index>(k)).data(),
+                     target.col(static_cast<Eigen::Index>(k)).data());
+      }
+      sse += step.SquaredError(x, target);
     }
     return sse / (2.0 * static_cast<double>(split.val.size()));
   };
@@ -221,39 +200,20 @@ absl::StatusOr<TrainResult> Train(const data::SampleSet& samples, const TrainCon
     }
     double loss_sum = 0.0;
     const uint64_t noise_seed = common::Rng::DeriveSeed(config.seed, 5000 + epoch);
+    x.resize(n_in, config.batch_size);
+    target.resize(2, config.batch_size);
     for (size_t b = 0; b < batches; ++b) {
-      const size_t base = b * config.batch_size;
-      team.Run([&](int t) {
-        Worker& w = workers[t];
-        const size_t lo = base + config.batch_size * t / workers.size();
-        const size_t hi = base + config.batch_size * (t + 1) / workers.size();
-        const auto cols = static_cast<Eigen::Index>(hi - lo);
-        w.x.resize(n_in, cols);
-        w.target.resize(2, cols);
-        for (size_t k = lo; k < hi; ++k) {
-          const uint32_t j = order[k];
-          const float* noise = nullptr;
-          if (noisy) {
-            common::Rng pick(common::Rng::DeriveSeed(noise_seed, j));
-            noise = noise_pool.data() + pick.UniformInt(0, kNoisePoolSize - beams);
-          }
-          EncodeSample(samples, j, model, noise, w.ranges.data(),
-                       w.x.col(static_cast<Eigen::Index>(k - lo)).data(),
-                       w.target.col(static_cast<Eigen::Index>(k - lo)).data());
+      for (int k = 0; k < config.batch_size; ++k) {
+        const uint32_t j = order[b * config.batch_size + k];
+        const float* noise = nullptr;
+        if (noisy) {
+          common::Rng pick(common::Rng::DeriveSeed(noise_seed, j));
+          noise = noise_pool.data() + pick.UniformInt(0, kNoisePoolSize - beams);
         }
-        w.grads.SetZero();
-        const Eigen::MatrixXf& y = w.backprop.Forward(model.mlp, w.x);
-        w.squared_error = MeanSquaredError(y, w.target, &w.dy, 2.0 * config.batch_size) *
-                          static_cast<double>(y.size());
-        w.backprop.Backward(model.mlp, w.x, &w.dy, &w.grads);
-      });
-      double sse = 0.0;
-      for (size_t t = 0; t < workers.size(); ++t) {
-        sse += workers[t].squared_error;
-        if (t > 0) workers[0].grads.Add(workers[t].grads);
+        EncodeSample(samples, j, model, noise, noisy_ranges.data(), x.col(k).data(),
+                     target.col(k).data());
       }
-      adam.Step(workers[0].grads, lr, &model.mlp);
-      loss_sum += sse / (2.0 * config.batch_size);
+      loss_sum += step.Step(x, target, lr);
       if (progress && (b % 64 == 0)) progress({epoch, config.max_epochs, b, batches, nullptr});
     }
 

@@ -100,8 +100,8 @@ absl::StatusOr<nn::Model> DecodeModelPayload(absl::string_view name, absl::strin
   nn::Model model;
   model.name = m.name();
   const pb::LidarLayout& l = m.input().lidar();
-  model.encoding.lidar = {l.beams(),     l.angle_min(), l.angle_increment(), l.range_min(),
-                          l.range_max(), {l.mount_x(), l.mount_y(), l.mount_yaw()}};
+  model.encoding.lidar = {l.beams(),     l.angle_min(), l.angle_increment(),
+                          l.range_min(), l.range_max(), {l.mount_x(), l.mount_y(), l.mount_yaw()}};
   model.encoding.use_velocity = m.input().use_velocity();
   nn::Architecture arch;
   arch.inputs = model.encoding.size();
@@ -121,10 +121,10 @@ absl::StatusOr<nn::Model> DecodeModelPayload(absl::string_view name, absl::strin
     }
     if (layer.weights_size() != layer.units() * layer.inputs() ||
         layer.biases_size() != layer.units()) {
-      return Named(name, absl::StatusCode::kInvalidArgument,
-                   absl::StrCat("layer ", i, " has ", layer.weights_size(), " weights and ",
-                                layer.biases_size(), " biases for ", layer.units(), "x",
-                                layer.inputs()));
+      return Named(
+          name, absl::StatusCode::kInvalidArgument,
+          absl::StrCat("layer ", i, " has ", layer.weights_size(), " weights and ",
+                       layer.biases_size(), " biases for ", layer.units(), "x", layer.inputs()));
     }
     arch.layers.push_back({layer.units(), static_cast<nn::Activation>(layer.activation())});
     fan_in = layer.units();

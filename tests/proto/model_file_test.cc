@@ -23,8 +23,8 @@ nn::Model SmallModel() {
   m.encoding.use_velocity = true;
   nn::Architecture arch;
   arch.inputs = m.encoding.size();
-  arch.layers = {{9, nn::Activation::kLeakyRelu}, {5, nn::Activation::kTanh},
-                 {2, nn::Activation::kIdentity}};
+  arch.layers = {
+      {9, nn::Activation::kLeakyRelu}, {5, nn::Activation::kTanh}, {2, nn::Activation::kIdentity}};
   m.mlp = nn::Mlp(arch);
   m.mlp.Initialize(7);
   m.input_mean = Eigen::VectorXf::LinSpaced(arch.inputs, 0.1f, 1.0f);
@@ -109,8 +109,7 @@ TEST(ModelFileTest, MismatchedContentsAreRefusedWithTheReason) {
     mirage::model::v1::Model m;
     EXPECT_TRUE(m.ParseFromString(EncodeModelPayload(SmallModel())));
     edit(&m);
-    EXPECT_TRUE(
-        data::WriteContainerFile(path, data::FileKind::kModel, m.SerializeAsString()).ok());
+    EXPECT_TRUE(data::WriteContainerFile(path, data::FileKind::kModel, m.SerializeAsString()).ok());
     absl::StatusOr<nn::Model> back = ReadModelFile(path);
     EXPECT_FALSE(back.ok());
     return back.ok() ? std::string() : std::string(back.status().message());

@@ -65,7 +65,9 @@ void CheckGradients(Activation activation) {
   EXPECT_GT(checked, 100);
 }
 
-TEST(BackpropTest, GradientsMatchFiniteDifferencesIdentity) { CheckGradients(Activation::kIdentity); }
+TEST(BackpropTest, GradientsMatchFiniteDifferencesIdentity) {
+  CheckGradients(Activation::kIdentity);
+}
 TEST(BackpropTest, GradientsMatchFiniteDifferencesTanh) { CheckGradients(Activation::kTanh); }
 TEST(BackpropTest, GradientsMatchFiniteDifferencesRelu) { CheckGradients(Activation::kRelu); }
 TEST(BackpropTest, GradientsMatchFiniteDifferencesLeakyRelu) {

@@ -38,8 +38,9 @@ TEST(TrainerTest, RecoversAKnownFunction) {
   Predictor predictor(r->model);
   double err = 0.0;
   for (size_t i = 0; i < fresh.size(); ++i) {
-    const robot::Twist y = predictor.Predict(fresh.Scan(i), {fresh.goal[2 * i], fresh.goal[2 * i + 1]},
-                                             {fresh.velocity[2 * i], fresh.velocity[2 * i + 1]});
+    const robot::Twist y =
+        predictor.Predict(fresh.Scan(i), {fresh.goal[2 * i], fresh.goal[2 * i + 1]},
+                          {fresh.velocity[2 * i], fresh.velocity[2 * i + 1]});
     err += std::abs(y.v - fresh.action[2 * i]) + std::abs(y.w - fresh.action[2 * i + 1]);
   }
   EXPECT_LT(err / (2.0 * static_cast<double>(fresh.size())), 0.05);
