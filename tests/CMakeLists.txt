@@ -48,6 +48,7 @@ mirage_test(backprop_test core/nn/backprop_test.cc DEPS mirage::nn)
 mirage_test(trainer_test core/nn/trainer_test.cc DEPS mirage::nn)
 mirage_test(pipeline_config_test proto/pipeline_config_test.cc DEPS mirage::proto_convert)
 mirage_test(model_file_test proto/model_file_test.cc DEPS mirage::proto_convert)
+mirage_test(shipped_models_test models/shipped_models_test.cc DEPS mirage::proto_convert)
 mirage_test(scene_renderer_test client/scene_renderer_test.cc DEPS mirage::render)
 mirage_test(learning_curve_test client/learning_curve_test.cc DEPS mirage::render)
 

@@ -28,10 +28,10 @@ struct TrainConfig {
   float leaky_slope = 0.01f;
   bool use_velocity = false;
   int batch_size = 256;
-  double learning_rate = 1e-3;
+  double learning_rate = 3e-4;
   double lr_decay = 0.5;
   int lr_patience = 2;
-  double min_learning_rate = 1e-5;
+  double min_learning_rate = 1e-6;
   int max_epochs = 40;
   int early_stop_patience = 5;
   double val_fraction = 0.1;

@@ -14,7 +14,7 @@ expect_fail() {  # expect_fail "what" "needle in stderr" cmd...
 }
 
 "$MIRAGE" --help | grep -q "collect" || fail "--help lists no commands"
-for c in collect hallucinate render inspect; do
+for c in collect hallucinate train render inspect; do
   "$MIRAGE" "$c" --help >/dev/null || fail "$c --help"
 done
 
@@ -31,6 +31,18 @@ grep -q "1501 records" "$WORK/collect.txt" || fail "30 s at 50 Hz should be 1501
 "$MIRAGE" hallucinate --run "$WORK/d1.run" -t minimal --out "$WORK/d1.min2" --threads 1
 cmp "$WORK/d1.min" "$WORK/d1.min2" || fail "hallucinate is not repeatable across thread counts"
 ls "$WORK" | grep -q "\.tmp\." && fail "temporary files left behind"
+
+# Training: a short run of the real command; the model and its learning curve are written.
+printf 'train { max_epochs: 2 batch_size: 64 }\n' > "$WORK/train.textproto"
+"$MIRAGE" train --samples "$WORK/d1.min" --config "$WORK/train.textproto" --name t \
+  --out "$WORK/t.model" | tee "$WORK/train.txt"
+grep -q "validation loss" "$WORK/train.txt" || fail "train printed no losses"
+[ -s "$WORK/t.model.curve.png" ] || fail "no learning curve"
+"$MIRAGE" inspect "$WORK/t.model" | grep -q "model 't'" || fail "inspect model"
+head -c 5000 "$WORK/t.model" > "$WORK/cut.model"
+expect_fail "truncated model" "cut.model: truncated" "$MIRAGE" inspect "$WORK/cut.model"
+expect_fail "run as samples" "holds recorded run, expected training samples" \
+  "$MIRAGE" train --samples "$WORK/d1.run" --out "$WORK/never"
 
 "$MIRAGE" render --run "$WORK/d1.run" --sample 200 --out "$WORK/pic.png"
 head -c 8 "$WORK/pic.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "not a PNG"
