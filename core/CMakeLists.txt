@@ -47,6 +47,7 @@ mirage_library(nn
   SOURCES
     nn/activation.cc
     nn/adam.cc
+    nn/half_matrix.cc
     nn/backprop.cc
     nn/mlp.cc
     nn/model.cc

@@ -74,11 +74,37 @@ void EncodeInput(const Model& model, const float* ranges, geometry::Vec2 goal,
   }
 }
 
+Predictor::Predictor(const Model& model) : model_(model), x_(model.encoding.size()) {
+  const Eigen::MatrixXf first =
+      model.mlp.weights()[0] * model.input_std.cwiseInverse().asDiagonal();
+  for (size_t l = 0; l < model.mlp.weights().size(); ++l) {
+    weights_.emplace_back(l == 0 ? first : model.mlp.weights()[l]);
+    biases_.push_back(l == 0 ? Eigen::VectorXf(model.mlp.biases()[0] - first * model.input_mean)
+                             : model.mlp.biases()[l]);
+    a_.emplace_back(model.mlp.biases()[l].size());
+  }
+}
+
 robot::Twist Predictor::Predict(const float* ranges, geometry::Vec2 goal, robot::Twist velocity) {
-  EncodeInput(model_, ranges, goal, velocity, x_.data());
-  model_.mlp.Forward(x_, &y_, &scratch_);
-  return {y_(0, 0) * model_.output_std(0) + model_.output_mean(0),
-          y_(1, 0) * model_.output_std(1) + model_.output_mean(1)};
+  const InputEncoding& e = model_.encoding;
+  const auto lo = static_cast<float>(e.lidar.range_min);
+  const auto hi = static_cast<float>(e.lidar.range_max);
+  const int beams = e.lidar.beams;
+  for (int i = 0; i < beams; ++i) x_(i) = std::clamp(ranges[i], lo, hi);
+  x_(beams) = static_cast<float>(goal.x);
+  x_(beams + 1) = static_cast<float>(goal.y);
+  if (e.use_velocity) {
+    x_(beams + 2) = static_cast<float>(velocity.v);
+    x_(beams + 3) = static_cast<float>(velocity.w);
+  }
+  const Architecture& arch = model_.mlp.architecture();
+  for (size_t l = 0; l < a_.size(); ++l) {
+    weights_[l].MultiplyAdd(l == 0 ? x_.data() : a_[l - 1].data(), biases_[l].data(), a_[l].data());
+    Activate(arch.layers[l].activation, arch.leaky_slope, a_[l]);
+  }
+  const Eigen::VectorXf& y = a_.back();
+  return {y(0) * model_.output_std(0) + model_.output_mean(0),
+          y(1) * model_.output_std(1) + model_.output_mean(1)};
 }
 
 }  // namespace mirage::nn

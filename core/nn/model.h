@@ -8,6 +8,7 @@
 #include "absl/status/status.h"
 #include "core/data/sample_set.h"
 #include "core/geometry/lidar_spec.h"
+#include "core/nn/half_matrix.h"
 #include "core/nn/mlp.h"
 #include "core/robot/unicycle.h"
 
@@ -60,17 +61,22 @@ struct Model {
 void EncodeInput(const Model& model, const float* ranges, geometry::Vec2 goal,
                  robot::Twist velocity, float* x);
 
-// Runs a model on one sample at a time without allocating after the first call.
+// Runs a model on one sample at a time, allocating nothing after construction. The input
+// standardisation is folded into the first layer (W' = W diag(1/std), b' = b - W' mean), so a
+// call clamps the ranges and runs matrix-vector products only, on weights stored in half
+// precision (HalfMatrix; float accumulation).
 class Predictor {
  public:
-  explicit Predictor(const Model& model) : model_(model), x_(model.encoding.size(), 1) {}
+  explicit Predictor(const Model& model);
   // The command for one sample (ranges in the model's layout).
   robot::Twist Predict(const float* ranges, geometry::Vec2 goal, robot::Twist velocity);
 
  private:
   const Model& model_;
-  Eigen::MatrixXf x_, y_;
-  std::vector<Eigen::MatrixXf> scratch_;
+  std::vector<HalfMatrix> weights_;
+  std::vector<Eigen::VectorXf> biases_;
+  Eigen::VectorXf x_;
+  std::vector<Eigen::VectorXf> a_;  // each layer's output
 };
 
 }  // namespace mirage::nn
