@@ -33,6 +33,9 @@ def parse_args():
     p.add_argument("--min-time", type=float, default=3.0, help="seconds per repetition")
     p.add_argument("--repetitions", type=int, default=5)
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--grads", choices=("none", "zero"), default="none",
+                   help="zero_grad(set_to_none=True) frees the gradients each step (none) or "
+                   "set_to_none=False zeroes them in place (zero)")
     p.add_argument("--label", default="", help="free text copied into the output (e.g. BLAS)")
     return p.parse_args()
 
@@ -107,6 +110,7 @@ def main():
         optimizer = torch.optim.Adam(model.parameters(), lr=3e-4)
         return model, optimizer, nn.MSELoss()
 
+    set_to_none = args.grads == "none"
     runs = {}
     for b in batches:
         model, optimizer, loss_fn = make_trainer()
@@ -121,7 +125,7 @@ def main():
         i, done = run["next"], 0
         start = time.perf_counter()
         while True:
-            opt.zero_grad(set_to_none=True)
+            opt.zero_grad(set_to_none=set_to_none)
             loss = loss_fn(model(xs[i]), ys[i])
             loss.backward()
             opt.step()
@@ -154,7 +158,9 @@ def main():
         "blas_libs": libs,
         "build_config": build_config_blas(torch),
         "ld_library_path": os.environ.get("LD_LIBRARY_PATH", ""),
+        "glibc_tunables": os.environ.get("GLIBC_TUNABLES", ""),
         "min_time_s": args.min_time,
+        "grads": args.grads,
         "label": args.label,
     }
     for b in batches:

@@ -10,9 +10,16 @@
 # system-wide libblas.so.3 / liblapack.so.3 alternatives, so this script records them before
 # installing and puts them back afterwards.
 #
+# PyTorch also runs with glibc malloc tuned (MALLOC_TUNABLES below: no mmap and no trimming for
+# blocks under 32 MB). Stock glibc keeps giving the ~1 MB gradient and Adam buffers back to the
+# kernel and faulting them in again, which makes PyTorch flip between two speeds ~3x apart
+# from one second to the next; tuned, it runs at the fast one steadily. --stock-malloc turns it
+# off. Mirage's nn_bench always runs as built.
+#
 # Usage: bench/train_throughput.sh [options]
 #   --pytorch-only     PyTorch side only (no build, no nn_bench)
 #   --also-reference   also time PyTorch with Debian's reference BLAS (slow; for scale)
+#   --stock-malloc     PyTorch with glibc malloc's default settings (slower, erratic)
 #   --rounds N         alternate PyTorch and Mirage N times and report the median of the
 #                      per-round medians (default 1; the machine changes speed ~1.6x at times)
 #   --min-time S       seconds per repetition on both sides (default 3)
@@ -30,9 +37,11 @@ BLAS_ALTERNATIVES=(
   libblas.so-x86_64-linux-gnu liblapack.so-x86_64-linux-gnu
 )
 REFERENCE_DIRS=/usr/lib/x86_64-linux-gnu/blas:/usr/lib/x86_64-linux-gnu/lapack
+MALLOC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824
 
 pytorch_only=0
 also_reference=0
+stock_malloc=0
 rounds=1
 min_time=3
 repetitions=5
@@ -44,6 +53,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --pytorch-only) pytorch_only=1 ;;
     --also-reference) also_reference=1 ;;
+    --stock-malloc) stock_malloc=1 ;;
     --rounds) rounds="$2"; shift ;;
     --min-time) min_time="$2"; shift ;;
     --repetitions) repetitions="$2"; shift ;;
@@ -199,9 +209,11 @@ measured() {
 }
 
 run_pytorch() {  # run_pytorch LIBRARY_DIRS LABEL OUTPUT_JSONL
+  local tunables="${GLIBC_TUNABLES:-}"
+  [ "$stock_malloc" -eq 1 ] || tunables="$MALLOC_TUNABLES${tunables:+:$tunables}"
   LD_LIBRARY_PATH="$1${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" OMP_NUM_THREADS=2 \
-    "$PY" bench/pytorch_train_bench.py --batches 32,256 --threads 2 --warmup 50 \
-    --min-time "$min_time" --repetitions "$repetitions" --label "$2" | tee -a "$3"
+    GLIBC_TUNABLES="$tunables" "$PY" bench/pytorch_train_bench.py --batches 32,256 --threads 2 \
+    --warmup 50 --min-time "$min_time" --repetitions "$repetitions" --label "$2" | tee -a "$3"
 }
 
 # --- machine ------------------------------------------------------------------------------
@@ -311,6 +323,7 @@ if pt:
     print(f"PyTorch {info['torch']}, {info['threads']} threads "
           f"(interop {info['interop_threads']}), "
           f"BLAS loaded: {info['blas']} ({', '.join(info['blas_libs'])})")
+    print(f"PyTorch malloc: GLIBC_TUNABLES={info.get('glibc_tunables') or '(stock glibc)'}")
     if info["blas"] != "openblas-openmp":
         print("WARNING: PyTorch did not load OpenBLAS-OpenMP; the baseline is not the fast one")
 if ctx:

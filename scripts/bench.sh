@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the release tree and runs every benchmark: Google Benchmark binaries pinned to one core,
-# then the full-size pipeline timing on all cores. Figures go to BENCHMARKS.md by hand.
+# Builds the release tree and runs every benchmark: Google Benchmark binaries pinned to one core
+# (nn_bench's training steps use both), the full-size pipeline timing, and the training
+# throughput against PyTorch (bench/train_throughput.sh). Figures go to BENCHMARKS.md by hand.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
@@ -10,4 +11,8 @@ lscpu | grep -E "Model name|^CPU\(s\)" || true
 for b in ray_cast_bench hallucination_bench; do
   taskset -c 0 "build/release/bench/$b" --benchmark_min_time=1 "$@"
 done
+taskset -c 0 build/release/bench/nn_bench --benchmark_filter='Inference' --benchmark_min_time=1 \
+  --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "$@"
+build/release/bench/nn_bench --benchmark_filter='TrainStep' --benchmark_min_time=1 "$@"
 scripts/bench_pipeline.sh build/release
+bench/train_throughput.sh

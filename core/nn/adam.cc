@@ -5,21 +5,13 @@
 namespace mirage::nn {
 namespace {
 
-// The update over raw arrays: GCC vectorises this loop, and it avoids a GCC 12 false warning
-// inside its own AVX-512 intrinsics that Eigen's vectorised sqrt triggers.
+// One parameter block's update; Eigen vectorises the whole expression (sqrt included).
 template <typename P>
 void Update(const P& g, float b1, float b2, float step, float eps, float bias2_sqrt, P& m, P& v,
             P& p) {
-  const float* __restrict gd = g.data();
-  float* __restrict md = m.data();
-  float* __restrict vd = v.data();
-  float* __restrict pd = p.data();
-  const Eigen::Index n = g.size();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    md[i] = b1 * md[i] + (1.0f - b1) * gd[i];
-    vd[i] = b2 * vd[i] + (1.0f - b2) * gd[i] * gd[i];
-    pd[i] -= step * md[i] / (std::sqrt(vd[i]) / bias2_sqrt + eps);
-  }
+  m = b1 * m + (1.0f - b1) * g;
+  v = (b2 * v.array() + (1.0f - b2) * g.array().square()).matrix();
+  p.array() -= step * m.array() / (v.array().sqrt() / bias2_sqrt + eps);
 }
 
 }  // namespace
