@@ -15,12 +15,19 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/png_image.h"
+
 #include "client/render/style.h"
 #include "core/common/atomic_file.h"
 #include "core/nn/training_history.h"
 
 namespace mirage::render {
 namespace {
+
+using ::mirage::testing::DecodePng;
+using ::mirage::testing::ForEachPixel;
+using ::mirage::testing::Surface;
+using ::mirage::testing::TempPath;
 
 constexpr char kPngSignature[] = "\x89PNG\r\n\x1a\n";
 
@@ -50,31 +57,6 @@ LearningCurveOptions Options(int width = 1000, int height = 600) {
   return options;
 }
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::path(::testing::TempDir()) / name).string();
-}
-
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-using Surface = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-
-Surface DecodePng(const std::string& path) {
-  return Surface(cairo_image_surface_create_from_png(path.c_str()));
-}
-
-// Calls f(0xRRGGBB) for every pixel of a decoded RGB24 / ARGB32 image.
-template <typename F>
-void ForEachPixel(cairo_surface_t* image, F&& f) {
-  cairo_surface_flush(image);
-  const unsigned char* data = cairo_image_surface_get_data(image);
-  const int stride = cairo_image_surface_get_stride(image);
-  for (int v = 0; v < cairo_image_surface_get_height(image); ++v) {
-    const auto* row = reinterpret_cast<const uint32_t*>(data + v * stride);
-    for (int u = 0; u < cairo_image_surface_get_width(image); ++u) f(row[u] & 0xffffffu);
-  }
-}
-
 bool Near(uint32_t rgb, const Colour& c, int tolerance) {
   const int r = static_cast<int>((rgb >> 16) & 0xff), g = static_cast<int>((rgb >> 8) & 0xff),
             b = static_cast<int>(rgb & 0xff);
@@ -92,7 +74,7 @@ struct PixelCounts {
 PixelCounts CountPixels(cairo_surface_t* image) {
   std::set<uint32_t> colours;
   PixelCounts counts;
-  ForEachPixel(image, [&](uint32_t rgb) {
+  ForEachPixel(image, [&](int, int, uint32_t rgb) {
     colours.insert(rgb);
     if (Near(rgb, kTrainLossColour, 6)) ++counts.train;
     if (Near(rgb, kValLossColour, 6)) ++counts.val;

@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/png_image.h"
+
 #include "client/render/panel_layout.h"
 #include "client/render/style.h"
 #include "core/common/atomic_file.h"
@@ -27,6 +29,11 @@
 
 namespace mirage::render {
 namespace {
+
+using ::mirage::testing::DecodePng;
+using ::mirage::testing::ForEachPixel;
+using ::mirage::testing::Surface;
+using ::mirage::testing::TempPath;
 
 constexpr int kPanelPx = 600;
 constexpr char kPngSignature[] = "\x89PNG\r\n\x1a\n";
@@ -81,31 +88,6 @@ RenderOptions Options(std::string title = "") {
   options.panel_px = kPanelPx;
   options.title = std::move(title);
   return options;
-}
-
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::path(::testing::TempDir()) / name).string();
-}
-
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-using Surface = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-
-Surface DecodePng(const std::string& path) {
-  return Surface(cairo_image_surface_create_from_png(path.c_str()));
-}
-
-// Calls f(u, v, 0xRRGGBB) for every pixel of a decoded RGB24 / ARGB32 image.
-template <typename F>
-void ForEachPixel(cairo_surface_t* image, F&& f) {
-  cairo_surface_flush(image);
-  const unsigned char* data = cairo_image_surface_get_data(image);
-  const int stride = cairo_image_surface_get_stride(image);
-  for (int v = 0; v < cairo_image_surface_get_height(image); ++v) {
-    const auto* row = reinterpret_cast<const uint32_t*>(data + v * stride);
-    for (int u = 0; u < cairo_image_surface_get_width(image); ++u) f(u, v, row[u] & 0xffffffu);
-  }
 }
 
 bool Near(uint32_t rgb, const Colour& c, int tolerance) {
