@@ -219,10 +219,14 @@ run_pytorch() {  # run_pytorch LIBRARY_DIRS LABEL OUTPUT_JSONL
 # --- machine ------------------------------------------------------------------------------
 echo "== machine"
 lscpu | grep -E "^Model name|^CPU\(s\)|^Thread\(s\) per core" || true
-read -r load1 _ </proc/loadavg
-echo "load average (1 min): $load1"
-if awk -v l="$load1" 'BEGIN {exit !(l > 0.5)}'; then
-  echo "WARNING: the machine is busy (load $load1); both sides will measure low"
+read -r busy0 _ <<<"$(cpu_seconds)"
+sleep 1
+read -r busy1 _ <<<"$(cpu_seconds)"
+busy_pct="$(awk -v a="$busy0" -v b="$busy1" -v n="$(nproc)" \
+  'BEGIN {printf "%.0f", 100 * (b - a) / n}')"
+echo "CPU busy over the last second: $busy_pct% of $(nproc) cores"
+if [ "$busy_pct" -gt 5 ]; then
+  echo "WARNING: the machine is busy; both sides will measure low (see the shares below)"
 fi
 
 # --- setup --------------------------------------------------------------------------------
@@ -343,6 +347,11 @@ if os.path.exists(cpu_path):
 if run_mirage and not mi:
     print("WARNING: no BM_TrainStep/<batch> rows with items_per_second in the nn_bench output")
 
+def mirage_threads(name):
+    """Threads of a BM_TrainStep/<batch>/<threads>/... or .../threads:<n> name; None if unnamed."""
+    m = re.search(r"threads:(\d+)", name) or re.match(r"BM_TrainStep/\d+/(\d+)(/|$)", name)
+    return int(m.group(1)) if m else None
+
 def fmt(x):
     return f"{x:,.0f}" if x is not None else "n/a"
 
@@ -365,7 +374,8 @@ for b in batches:
     for name in names:
         p = pt.get(b, (None,))[0]
         m = mi.get((b, name))
-        goal = GOALS.get(b)
+        # The goals compare like with like: Mirage on 2 threads against PyTorch on 2 threads.
+        goal = GOALS.get(b) if name is None or mirage_threads(name) in (None, 2) else None
         ratio = m / p if (m is not None and p) else None
         if ratio is None or goal is None:
             result = "-"

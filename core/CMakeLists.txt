@@ -55,3 +55,9 @@ mirage_library(nn
     nn/training_step.cc
     nn/trainer.cc
   DEPS mirage::data Eigen3::Eigen Threads::Threads)
+
+# The 2-D simulator's worlds (the BARN benchmark).
+mirage_library(sim
+  SOURCES
+    sim/barn_world.cc
+  DEPS mirage::geometry)

@@ -47,6 +47,7 @@ mirage_test(sample_builder_test core/hallucination/sample_builder_test.cc
 mirage_test(backprop_test core/nn/backprop_test.cc DEPS mirage::nn)
 mirage_test(trainer_test core/nn/trainer_test.cc DEPS mirage::nn)
 mirage_test(half_matrix_test core/nn/half_matrix_test.cc DEPS mirage::proto_convert)
+mirage_test(barn_world_test core/sim/barn_world_test.cc DEPS mirage::sim)
 mirage_test(pipeline_config_test proto/pipeline_config_test.cc DEPS mirage::proto_convert)
 mirage_test(model_file_test proto/model_file_test.cc DEPS mirage::proto_convert)
 mirage_test(shipped_models_test models/shipped_models_test.cc DEPS mirage::proto_convert)
