@@ -59,5 +59,7 @@ mirage_library(nn
 # The 2-D simulator's worlds (the BARN benchmark).
 mirage_library(sim
   SOURCES
+    sim/barn_metric.cc
     sim/barn_world.cc
+    sim/lidar_simulator.cc
   DEPS mirage::geometry)

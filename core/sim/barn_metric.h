@@ -1,0 +1,26 @@
+#ifndef MIRAGE_CORE_SIM_BARN_METRIC_H_
+#define MIRAGE_CORE_SIM_BARN_METRIC_H_
+
+#include <vector>
+
+#include "core/geometry/footprint.h"
+#include "core/geometry/pose.h"
+#include "core/geometry/shapes.h"
+
+namespace mirage::sim {
+
+// The BARN Challenge score of one run (../shared/barn/README.md):
+// success * OT / clip(T, low * OT, 8 OT), with low = 2 (2024 rules, max 0.5) or 4 (2022-2023
+// rules, max 0.25). 'time' is the traversal time T (seconds), 'optimal_time' OT.
+double BarnScore(bool success, double time, double optimal_time, double low_clip);
+
+// True when the footprint placed at 'pose' touches any disc (closed sets: contact counts).
+bool Collides(const geometry::Footprint& footprint, const geometry::Pose2& pose,
+              const std::vector<geometry::Circle>& obstacles);
+
+// The Jackal's collision box in BARN (about 0.42 x 0.31 m, centred on the base).
+geometry::Footprint JackalCollisionBox();
+
+}  // namespace mirage::sim
+
+#endif  // MIRAGE_CORE_SIM_BARN_METRIC_H_
