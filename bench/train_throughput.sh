@@ -334,6 +334,7 @@ if ctx:
     print(f"nn_bench: {ctx.get('num_cpus', '?')} CPUs, Google Benchmark library built as "
           f"{ctx.get('library_build_type', '?')}")
 cpu_path = os.path.join(work, "cpu.txt")
+busy = False
 if os.path.exists(cpu_path):
     worst = {}
     for line in open(cpu_path):
@@ -342,8 +343,10 @@ if os.path.exists(cpu_path):
         worst[label] = (max(o, float(other)), max(s, float(steal)))
     print("CPU capacity used by other processes / stolen by the hypervisor while timing: " +
           ", ".join(f"{l} {o:.0%} / {s:.0%}" for l, (o, s) in worst.items()))
-    if any(o > 0.05 or s > 0.05 for o, s in worst.values()):
-        print("WARNING: the machine was not idle while timing; rerun when it is")
+    busy = any(o > 0.05 or s > 0.05 for o, s in worst.values())
+    if busy:
+        print("WARNING: the machine was not idle while timing, the figures are not valid (PyTorch "
+              "suffers far more than Mirage); rerun when it is idle")
 if run_mirage and not mi:
     print("WARNING: no BM_TrainStep/<batch> rows with items_per_second in the nn_bench output")
 
@@ -381,6 +384,8 @@ for b in batches:
             result = "-"
         else:
             result = "PASS" if ratio >= goal else "MISS"
+            if busy:
+                result += " (invalid: busy)"
         cells = [str(b)] + ([name or "-"] if multi else []) + [fmt(p)]
         if ref:
             cells.append(fmt(ref.get(b, (None,))[0]))

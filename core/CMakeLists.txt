@@ -61,5 +61,6 @@ mirage_library(sim
   SOURCES
     sim/barn_metric.cc
     sim/barn_world.cc
+    sim/episode.cc
     sim/lidar_simulator.cc
-  DEPS mirage::geometry)
+  DEPS mirage::robot)

@@ -50,6 +50,7 @@ mirage_test(half_matrix_test core/nn/half_matrix_test.cc DEPS mirage::proto_conv
 mirage_test(barn_world_test core/sim/barn_world_test.cc DEPS mirage::sim)
 mirage_test(barn_metric_test core/sim/barn_metric_test.cc DEPS mirage::sim)
 mirage_test(lidar_simulator_test core/sim/lidar_simulator_test.cc DEPS mirage::sim)
+mirage_test(episode_test core/sim/episode_test.cc DEPS mirage::sim)
 mirage_test(pipeline_config_test proto/pipeline_config_test.cc DEPS mirage::proto_convert)
 mirage_test(model_file_test proto/model_file_test.cc DEPS mirage::proto_convert)
 mirage_test(shipped_models_test models/shipped_models_test.cc DEPS mirage::proto_convert)

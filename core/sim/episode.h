@@ -1,0 +1,78 @@
+#ifndef MIRAGE_CORE_SIM_EPISODE_H_
+#define MIRAGE_CORE_SIM_EPISODE_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "core/geometry/footprint.h"
+#include "core/geometry/lidar_spec.h"
+#include "core/robot/unicycle.h"
+#include "core/sim/barn_metric.h"
+#include "core/sim/barn_world.h"
+
+namespace mirage::sim {
+
+// What the robot senses at one control step (world frame = odometry frame here).
+struct Observation {
+  double t = 0.0;             // seconds since the run started
+  std::vector<float> ranges;  // the scan; +inf for no return
+  geometry::Pose2 pose;
+  robot::Twist velocity;
+  geometry::Vec2 goal;
+};
+
+// A planner under test: the command for one observation.
+using Controller = std::function<robot::Twist(const Observation&)>;
+
+// How a run is simulated. Every control_period the controller is asked for a command; the
+// robot (within 'limits') follows it for the period in 'substeps' slices, and the collision box
+// is checked against every cylinder after each slice (0.5 cm apart at 1 m/s with the defaults,
+// so fast motion cannot pass through a 15 cm cylinder).
+struct EpisodeConfig {
+  double control_period = 0.05;
+  int substeps = 10;
+  geometry::Footprint collision_box = JackalCollisionBox();
+  robot::Limits limits;
+  geometry::LidarSpec lidar = geometry::LidarSpec::Ust10lx(30.0);
+  double lidar_noise_std = 0.001;
+  double timer_start_distance = 0.1;  // the BARN timer starts once the robot moved this far
+  uint64_t seed = 1;
+
+  absl::Status Validate() const;
+};
+
+// One row of a trajectory (the exchange format of ../shared/barn/README.md).
+struct TrajectoryPoint {
+  double t = 0.0;  // seconds from the start of the run
+  double x = 0.0, y = 0.0, yaw = 0.0;
+};
+
+// A run's outcome under the BARN protocol: success = within goal_tolerance of the goal
+// without contact before time_limit seconds on the timer; any contact ends the run as a
+// collision; the limit passing is a timeout. 'time' is on the BARN timer (from the moment the
+// robot is timer_start_distance from the start).
+struct EpisodeResult {
+  bool success = false;
+  bool collision = false;
+  bool timeout = false;
+  double time = 0.0;
+  double score = 0.0;      // 2-8 clip (2024 rules)
+  double score_4_8 = 0.0;  // 4-8 clip (2022-2023 rules)
+  int steps = 0;
+  std::vector<TrajectoryPoint> trajectory;  // every sub-step
+};
+
+// Runs 'controller' from the world's start to its goal.
+EpisodeResult RunEpisode(const BarnWorld& world, const EpisodeConfig& config,
+                         const Controller& controller);
+
+// Writes the trajectory as CSV with the header "t,x,y,yaw", atomically.
+absl::Status WriteTrajectoryCsv(const std::string& path,
+                                const std::vector<TrajectoryPoint>& trajectory);
+
+}  // namespace mirage::sim
+
+#endif  // MIRAGE_CORE_SIM_EPISODE_H_
