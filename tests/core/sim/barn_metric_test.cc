@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/shared_dir.h"
+
 #include "core/sim/barn_world.h"
 
 namespace mirage::sim {
 namespace {
 
-const std::string kBarn = std::string(MIRAGE_SOURCE_DIR) + "/../shared/barn";
+const std::string kBarn = testing::BarnDir();
 
 TEST(BarnMetricTest, ScoreFollowsTheChallengeFormula) {
   const double ot = 6.0;

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/shared_dir.h"
+
 #include <dirent.h>
 
 #include <algorithm>
@@ -17,7 +19,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kBarn = std::string(MIRAGE_SOURCE_DIR) + "/../shared/barn";
+const std::string kBarn = testing::BarnDir();
 
 std::vector<std::string> WorldFiles() {
   std::vector<std::string> files;
@@ -48,7 +50,11 @@ std::map<int, std::vector<double>> Summary() {
   return rows;
 }
 
-std::string WorldOne() { return *common::ReadFile(kBarn + "/worlds/world_001.txt"); }
+std::string WorldOne() {
+  absl::StatusOr<std::string> text = common::ReadFile(kBarn + "/worlds/world_001.txt");
+  EXPECT_TRUE(text.ok()) << text.status();
+  return text.ok() ? *text : std::string();
+}
 
 TEST(BarnWorldTest, AllShippedWorldsLoadAndMatchTheSummary) {
   const std::vector<std::string> files = WorldFiles();
@@ -79,7 +85,9 @@ TEST(BarnWorldTest, AllShippedWorldsLoadAndMatchTheSummary) {
 }
 
 TEST(BarnWorldTest, WorldOneValuesAndCellCentres) {
-  const BarnWorld w = *ParseBarnWorld(WorldOne(), "world_001", {{1.0, 2.0}});
+  absl::StatusOr<BarnWorld> parsed = ParseBarnWorld(WorldOne(), "world_001", {{1.0, 2.0}});
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  const BarnWorld& w = *parsed;
   EXPECT_EQ(w.index, 1);
   EXPECT_DOUBLE_EQ(w.start.x, -2.25);
   EXPECT_DOUBLE_EQ(w.start.y, 3.0);
@@ -99,6 +107,7 @@ TEST(BarnWorldTest, WorldOneValuesAndCellCentres) {
 
 TEST(BarnWorldTest, TruncatedOrDamagedFilesAreRefusedNamingTheLine) {
   const std::string text = WorldOne();
+  ASSERT_FALSE(text.empty());
   // Cut anywhere: always an error (most often the missing 'end').
   for (size_t n = 0; n + 5 < text.size(); n += 97) {
     EXPECT_FALSE(ParseBarnWorld(text.substr(0, n), "cut", {}).ok()) << "cut at " << n;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/shared_dir.h"
+
 #include <cmath>
 
 #include "core/geometry/ray_cast.h"
@@ -10,7 +12,7 @@
 namespace mirage::sim {
 namespace {
 
-const std::string kBarn = std::string(MIRAGE_SOURCE_DIR) + "/../shared/barn";
+const std::string kBarn = testing::BarnDir();
 
 TEST(LidarSimulatorTest, ExactRangesWithoutNoise) {
   const geometry::LidarSpec spec = geometry::LidarSpec::Ust10lx(30.0);
@@ -45,8 +47,10 @@ TEST(LidarSimulatorTest, MountOffsetAndRangeLimit) {
 }
 
 TEST(LidarSimulatorTest, MatchesBruteForceInABarnWorld) {
-  const BarnWorld w =
-      *LoadBarnWorld(kBarn + "/worlds/world_001.txt", kBarn + "/containment_walls.txt");
+  absl::StatusOr<BarnWorld> loaded =
+      LoadBarnWorld(kBarn + "/worlds/world_001.txt", kBarn + "/containment_walls.txt");
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  const BarnWorld& w = *loaded;
   const geometry::LidarSpec spec = geometry::LidarSpec::Ust10lx(30.0);
   LidarSimulator lidar(spec, 0.0);
   common::Rng rng(2);
