@@ -345,8 +345,8 @@ if os.path.exists(cpu_path):
           ", ".join(f"{l} {o:.0%} / {s:.0%}" for l, (o, s) in worst.items()))
     busy = any(o > 0.05 or s > 0.05 for o, s in worst.values())
     if busy:
-        print("WARNING: the machine was not idle while timing, the figures are not valid (PyTorch "
-              "suffers far more than Mirage); rerun when it is idle")
+        print("WARNING: the machine was not idle while timing, so the figures are not valid "
+              "(two-thread runs that wait on each other collapse); rerun when it is idle")
 if run_mirage and not mi:
     print("WARNING: no BM_TrainStep/<batch> rows with items_per_second in the nn_bench output")
 

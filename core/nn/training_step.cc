@@ -1,20 +1,41 @@
 #include "core/nn/training_step.h"
 
+#include <algorithm>
+
 namespace mirage::nn {
 
 TrainingStep::TrainingStep(Mlp* mlp, int threads)
     : mlp_(mlp), team_(threads), workers_(threads, Worker(*mlp)), adam_(*mlp) {}
 
+int TrainingStep::Parts(Eigen::Index n) const {
+  const Eigen::Index by_size = std::max<Eigen::Index>(1, n / kMinColumnsPerThread);
+  return static_cast<int>(
+      std::min<Eigen::Index>(by_size, static_cast<Eigen::Index>(workers_.size())));
+}
+
 void TrainingStep::Range(Eigen::Index n, int t, Eigen::Index* first, Eigen::Index* count) const {
-  const auto parts = static_cast<Eigen::Index>(workers_.size());
+  const Eigen::Index parts = Parts(n);
+  if (t >= parts) {
+    *first = n;
+    *count = 0;
+    return;
+  }
   *first = n * t / parts;
   *count = n * (t + 1) / parts - *first;
+}
+
+void TrainingStep::ForParts(Eigen::Index n, const std::function<void(int)>& task) {
+  if (Parts(n) == 1) {
+    task(0);  // the other threads' parts are empty and not summed
+  } else {
+    team_.Run(task);
+  }
 }
 
 double TrainingStep::Step(const Eigen::Ref<const Eigen::MatrixXf>& x,
                           const Eigen::Ref<const Eigen::MatrixXf>& target, double lr) {
   const auto elements = static_cast<double>(target.size());
-  team_.Run([&](int t) {
+  ForParts(x.cols(), [&](int t) {
     Worker& w = workers_[t];
     Eigen::Index first, count;
     Range(x.cols(), t, &first, &count);
@@ -29,7 +50,8 @@ double TrainingStep::Step(const Eigen::Ref<const Eigen::MatrixXf>& x,
     w.backprop.Backward(*mlp_, xs, &w.dy, &w.grads);
   });
   double sse = 0.0;
-  for (size_t t = 0; t < workers_.size(); ++t) {
+  const int parts = Parts(x.cols());
+  for (int t = 0; t < parts; ++t) {
     sse += workers_[t].squared_error;
     if (t > 0) workers_[0].grads.Add(workers_[t].grads);
   }
@@ -39,7 +61,7 @@ double TrainingStep::Step(const Eigen::Ref<const Eigen::MatrixXf>& x,
 
 double TrainingStep::SquaredError(const Eigen::Ref<const Eigen::MatrixXf>& x,
                                   const Eigen::Ref<const Eigen::MatrixXf>& target) {
-  team_.Run([&](int t) {
+  ForParts(x.cols(), [&](int t) {
     Worker& w = workers_[t];
     Eigen::Index first, count;
     Range(x.cols(), t, &first, &count);

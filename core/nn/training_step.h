@@ -13,7 +13,9 @@ namespace mirage::nn {
 
 // Data-parallel mini-batch steps on one network: the batch's columns are split evenly over the
 // threads, each computes its part's gradients, and they are summed in thread order before one
-// Adam update - so results repeat bit for bit for a thread count. Owns the threads and buffers.
+// Adam update - so results repeat bit for bit for a thread count. A batch is split only so far
+// that every part has kMinColumnsPerThread columns: below that, handing work to another thread
+// costs more than it saves (batch 32 runs on one thread). Owns the threads and buffers.
 class TrainingStep {
  public:
   TrainingStep(Mlp* mlp, int threads);
@@ -29,6 +31,8 @@ class TrainingStep {
 
   int threads() const { return team_.size(); }
 
+  static constexpr Eigen::Index kMinColumnsPerThread = 64;
+
  private:
   struct Worker {
     Backprop backprop;
@@ -37,8 +41,12 @@ class TrainingStep {
     double squared_error = 0.0;
     explicit Worker(const Mlp& mlp) : grads(mlp) {}
   };
-  // Columns [first, last) of an n-column batch for thread t.
+  // How many threads share an n-column batch.
+  int Parts(Eigen::Index n) const;
+  // Columns [first, first + count) of an n-column batch for thread t.
   void Range(Eigen::Index n, int t, Eigen::Index* first, Eigen::Index* count) const;
+  // Runs task(t) for the threads that share an n-column batch (inline when only one does).
+  void ForParts(Eigen::Index n, const std::function<void(int)>& task);
 
   Mlp* mlp_;
   ThreadTeam team_;
