@@ -54,7 +54,7 @@ void RangeSampler::Sample(common::Rng& rng, float* out) const {
     if (rng.Bernoulli(config_.free_probability)) {
       for (int k = i; k < end; ++k) out[k] = upper_[k];
     } else {
-      float lo = upper_[i], hi = lower_[i];
+      float lo = lower_[i], hi = upper_[i];  // the run's lowest lower and highest upper bound
       for (int k = i; k < end; ++k) {
         lo = std::min(lo, lower_[k]);
         hi = std::max(hi, upper_[k]);

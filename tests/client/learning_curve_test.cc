@@ -26,6 +26,7 @@ namespace {
 
 using ::mirage::testing::DecodePng;
 using ::mirage::testing::ForEachPixel;
+using ::mirage::testing::Near;
 using ::mirage::testing::Surface;
 using ::mirage::testing::TempPath;
 
@@ -55,14 +56,6 @@ LearningCurveOptions Options(int width = 1000, int height = 600) {
   options.height_px = height;
   options.title = "lfh-d0.4: learning curve";
   return options;
-}
-
-bool Near(uint32_t rgb, const Colour& c, int tolerance) {
-  const int r = static_cast<int>((rgb >> 16) & 0xff), g = static_cast<int>((rgb >> 8) & 0xff),
-            b = static_cast<int>(rgb & 0xff);
-  return std::abs(r - static_cast<int>(std::lround(c.r * 255))) <= tolerance &&
-         std::abs(g - static_cast<int>(std::lround(c.g * 255))) <= tolerance &&
-         std::abs(b - static_cast<int>(std::lround(c.b * 255))) <= tolerance;
 }
 
 struct PixelCounts {

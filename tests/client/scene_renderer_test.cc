@@ -32,6 +32,7 @@ namespace {
 
 using ::mirage::testing::DecodePng;
 using ::mirage::testing::ForEachPixel;
+using ::mirage::testing::Near;
 using ::mirage::testing::Surface;
 using ::mirage::testing::TempPath;
 
@@ -88,14 +89,6 @@ RenderOptions Options(std::string title = "") {
   options.panel_px = kPanelPx;
   options.title = std::move(title);
   return options;
-}
-
-bool Near(uint32_t rgb, const Colour& c, int tolerance) {
-  const int r = static_cast<int>((rgb >> 16) & 0xff), g = static_cast<int>((rgb >> 8) & 0xff),
-            b = static_cast<int>(rgb & 0xff);
-  return std::abs(r - static_cast<int>(std::lround(c.r * 255))) <= tolerance &&
-         std::abs(g - static_cast<int>(std::lround(c.g * 255))) <= tolerance &&
-         std::abs(b - static_cast<int>(std::lround(c.b * 255))) <= tolerance;
 }
 
 // Plan-coloured pixels in the top 'fraction' of the image (above the legends).

@@ -3,7 +3,9 @@
 
 #include <cairo.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -33,6 +35,17 @@ void ForEachPixel(cairo_surface_t* image, F&& f) {
     const auto* row = reinterpret_cast<const uint32_t*>(data + v * stride);
     for (int u = 0; u < cairo_image_surface_get_width(image); ++u) f(u, v, row[u] & 0xffffffu);
   }
+}
+
+// True when pixel 0xRRGGBB is within 'tolerance' (0..255 per channel) of colour 'c', any type
+// with r, g, b in [0, 1].
+template <typename C>
+bool Near(uint32_t rgb, const C& c, int tolerance) {
+  const int r = static_cast<int>((rgb >> 16) & 0xff), g = static_cast<int>((rgb >> 8) & 0xff),
+            b = static_cast<int>(rgb & 0xff);
+  return std::abs(r - static_cast<int>(std::lround(c.r * 255))) <= tolerance &&
+         std::abs(g - static_cast<int>(std::lround(c.g * 255))) <= tolerance &&
+         std::abs(b - static_cast<int>(std::lround(c.b * 255))) <= tolerance;
 }
 
 // A path under the test temp dir.
