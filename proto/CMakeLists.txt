@@ -1,8 +1,9 @@
 # Generated protobuf code and the proto <-> core conversions (the only place that knows both).
 
 add_library(mirage_proto STATIC mirage/config/v1/pipeline.proto mirage/config/v1/navigation.proto
-            mirage/config/v1/planner.proto mirage/model/v1/model.proto
-            mirage/v1/planner_service.proto)
+            mirage/config/v1/planner.proto mirage/config/v1/server.proto
+            mirage/model/v1/model.proto mirage/v1/planner_service.proto
+            mirage/v1/admin_service.proto)
 add_library(mirage::proto ALIAS mirage_proto)
 protobuf_generate(TARGET mirage_proto LANGUAGE cpp
                   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
@@ -22,7 +23,7 @@ mirage_library(proto_convert
 # The planning service's gRPC stubs (mirage.v1.Planner). Only server/, client/ and the robot
 # bridge link them; core never does.
 
-add_library(mirage_grpc_api STATIC mirage/v1/planner_service.proto)
+add_library(mirage_grpc_api STATIC mirage/v1/planner_service.proto mirage/v1/admin_service.proto)
 add_library(mirage::grpc_api ALIAS mirage_grpc_api)
 protobuf_generate(TARGET mirage_grpc_api LANGUAGE grpc
                   GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc

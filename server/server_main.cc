@@ -11,84 +11,162 @@
 #include <string>
 #include <thread>
 
+#include "absl/strings/str_cat.h"
 #include "core/common/version.h"
-#include "proto/convert/planner_config.h"
+#include "server/admin_service.h"
+#include "server/logging.h"
+#include "server/model_reloader.h"
 #include "server/planner_service.h"
+#include "server/server_config.h"
+#include "server/transport.h"
 
-int main(int argc, char** argv) {
-  CLI::App app{
-      "mirage-server - the Mirage planning service (mirage.v1.Planner over gRPC).\n"
-      "Serves every model of --models (LfH with its deployment pipeline; HLSD sober and as\n"
-      "NAME-safety) and the DWA baseline, with grpc.health.v1 and server reflection.\n"
-      "Prints 'listening on ADDRESS' once it serves; SIGINT/SIGTERM drain and exit."};
-  std::string address = "127.0.0.1:50051";
-  std::string models = "models";
+namespace {
+
+namespace server = mirage::server;
+namespace logging = mirage::server::logging;
+
+struct Flags {
   std::string config_path;
-  int max_message_bytes = 4 << 20;
-  app.add_option("--address", address, "host:port to listen on (port 0: any free port)")
-      ->capture_default_str();
-  app.add_option("--models", models, "Folder of *.model files")->capture_default_str();
-  app.add_option("--config", config_path, "Planner config (mirage.config.v1.PlannerConfig)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--max-message-bytes", max_message_bytes, "Largest request or response")
-      ->capture_default_str()
-      ->check(CLI::Range(1024, 64 << 20));
-  app.set_version_flag("--version", std::string("mirage-server ") + mirage::kMirageVersion);
-  CLI11_PARSE(app, argc, argv);
+  std::string address;
+  std::string models;
+  std::string log_level;
+};
 
-  // Signals are taken by a thread of our own (sigwait), not by async handlers.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+// The config file with the flags on top.
+absl::StatusOr<server::ServerSettings> LoadSettings(const Flags& flags) {
+  absl::StatusOr<server::ServerSettings> s = server::LoadServerConfig(flags.config_path);
+  if (!s.ok()) return s;
+  if (!flags.address.empty()) s->address = flags.address;
+  if (!flags.models.empty()) s->models_dir = flags.models;
+  if (!flags.log_level.empty()) s->log_level = flags.log_level;
+  if (absl::Status v = s->Validate(); !v.ok()) return v;
+  return s;
+}
 
-  absl::StatusOr<mirage::planning::PlannerConfig> config =
-      mirage::proto_convert::LoadPlannerConfig(config_path, mirage::planning::PlannerConfig{});
-  if (!config.ok()) {
-    std::fprintf(stderr, "mirage-server: %s\n", std::string(config.status().message()).c_str());
+int Run(const Flags& flags) {
+  absl::StatusOr<server::ServerSettings> settings = LoadSettings(flags);
+  if (!settings.ok()) {
+    std::fprintf(stderr, "mirage-server: %s\n", std::string(settings.status().message()).c_str());
     return 2;
   }
-  absl::StatusOr<std::shared_ptr<const mirage::server::PolicyRegistry>> registry =
-      mirage::server::PolicyRegistry::Load(models, *config);
+  if (absl::Status s = logging::Setup(
+          settings->log_level, settings->log_format == server::ServerSettings::LogFormat::kJson
+                                   ? logging::Format::kJson
+                                   : logging::Format::kText);
+      !s.ok()) {
+    std::fprintf(stderr, "mirage-server: %s\n", std::string(s.message()).c_str());
+    return 2;
+  }
+  absl::StatusOr<std::shared_ptr<const server::PolicyRegistry>> registry =
+      server::PolicyRegistry::Load(settings->models_dir, settings->planner);
   if (!registry.ok()) {
-    std::fprintf(stderr, "mirage-server: %s\n", std::string(registry.status().message()).c_str());
+    logging::Error("cannot load models", {{"error", std::string(registry.status().message())}});
     return 1;
   }
-  mirage::server::PlannerService service(*registry);
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      server::MakeServerCredentials(settings->tls);
+  if (!credentials.ok()) {
+    logging::Error("cannot set up TLS", {{"error", std::string(credentials.status().message())}});
+    return 2;
+  }
+  server::PlannerService service(*registry);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(address, grpc::InsecureServerCredentials(), &port);
-  builder.SetMaxReceiveMessageSize(max_message_bytes);
-  builder.SetMaxSendMessageSize(max_message_bytes);
+  builder.AddListeningPort(settings->address, *credentials, &port);
+  server::ApplyTransportSettings(*settings, &builder);
   builder.RegisterService(&service);
-  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
-  if (server == nullptr || port == 0) {
-    std::fprintf(stderr, "mirage-server: cannot listen on %s\n", address.c_str());
+  const Flags reload_flags = flags;
+  server::ModelReloader reloader(
+      [reload_flags]() -> absl::StatusOr<std::shared_ptr<const server::PolicyRegistry>> {
+        absl::StatusOr<server::ServerSettings> s = LoadSettings(reload_flags);
+        if (!s.ok()) return s.status();
+        return server::PolicyRegistry::Load(s->models_dir, s->planner);
+      },
+      &service);
+  server::AdminService admin(&reloader);
+  if (settings->reload_rpc) builder.RegisterService(&admin);
+  std::unique_ptr<grpc::Server> grpc_server = builder.BuildAndStart();
+  if (grpc_server == nullptr || port == 0) {
+    logging::Error("cannot listen", {{"address", settings->address}});
     return 1;
   }
-  grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
-  health->SetServingStatus("", true);
-  health->SetServingStatus("mirage.v1.Planner", true);
-  for (const std::string& name : (*registry)->Names()) health->SetServingStatus(name, true);
-  const std::string host = address.substr(0, address.rfind(':'));
+  grpc::HealthCheckServiceInterface* health = grpc_server->GetHealthCheckService();
+  reloader.AttachHealth(health);
+  reloader.ReportServing();
+
+  const std::string host = settings->address.substr(0, settings->address.rfind(':'));
   std::printf("mirage-server %s: %zu policies; listening on %s:%d\n", mirage::kMirageVersion,
               (*registry)->Names().size(), host.c_str(), port);
   std::fflush(stdout);
+  logging::Info(
+      "serving",
+      {{"address", absl::StrCat(host, ":", port)},
+       {"policies", static_cast<int64_t>((*registry)->Names().size())},
+       {"tls", settings->tls.enabled() ? (settings->tls.mutual() ? "mutual" : "server") : "off"},
+       {"models", settings->models_dir},
+       {"version", mirage::kMirageVersion}});
 
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGHUP);
   std::thread waiter([&] {
-    int sig = 0;
-    sigwait(&signals, &sig);
-    std::printf("mirage-server: signal %d: draining\n", sig);
-    std::fflush(stdout);
-    health->Shutdown();  // every service NOT_SERVING from here on
-    server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    for (;;) {
+      int sig = 0;
+      sigwait(&signals, &sig);
+      if (sig == SIGHUP) {
+        (void)reloader.Reload();  // the outcome is logged; a failure keeps the old models
+        continue;
+      }
+      logging::Info("draining", {{"signal", sig}, {"timeout_s", settings->drain_timeout_s}});
+      health->Shutdown();  // every service NOT_SERVING from here on
+      grpc_server->Shutdown(
+          std::chrono::system_clock::now() +
+          std::chrono::microseconds(static_cast<int64_t>(settings->drain_timeout_s * 1e6)));
+      return;
+    }
   });
-  server->Wait();
+  grpc_server->Wait();
   waiter.join();
-  std::printf("mirage-server: stopped\n");
+  logging::Info("stopped");
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "mirage-server - the Mirage planning service (mirage.v1.Planner over gRPC).\n"
+      "Serves every model of the models directory (LfH with its deployment pipeline; HLSD sober\n"
+      "and as NAME-safety) and the DWA baseline, with grpc.health.v1, server reflection and\n"
+      "mirage.v1.Admin. Prints 'listening on HOST:PORT' on stdout once it serves; logs go to\n"
+      "stderr. SIGHUP reloads the models; SIGINT/SIGTERM drain and exit."};
+  Flags flags;
+  app.add_option("--config", flags.config_path,
+                 "Server config (mirage.config.v1.ServerConfig text-proto; see "
+                 "config/server.textproto)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--address", flags.address,
+                 "host:port to listen on, port 0: any free port (overrides the config; "
+                 "default 127.0.0.1:50051)");
+  app.add_option("--models", flags.models,
+                 "Folder of *.model files (overrides the config; default models)");
+  app.add_option("--log-level", flags.log_level,
+                 "trace, debug, info, warn, error or off (overrides the config; default info)");
+  app.set_version_flag("--version", std::string("mirage-server ") + mirage::kMirageVersion);
+  CLI11_PARSE(app, argc, argv);
+
+  // Signals are taken by a thread of our own (sigwait), not by async handlers: blocked here,
+  // before any thread starts, so every thread inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return Run(flags);
 }

@@ -172,10 +172,9 @@ absl::Status ValidatePlanners(const planning::PlannerConfig& c) {
 
 }  // namespace
 
-absl::StatusOr<planning::PlannerConfig> ParsePlannerConfig(
-    absl::string_view text, absl::string_view name, const planning::PlannerConfig& defaults) {
-  pb::PlannerConfig config;
-  if (absl::Status s = ParseConfigText(text, name, &config); !s.ok()) return s;
+absl::StatusOr<planning::PlannerConfig> ApplyPlannerConfig(
+    const pb::PlannerConfig& config, absl::string_view name,
+    const planning::PlannerConfig& defaults) {
   planning::PlannerConfig c = defaults;
   ApplyLfh(config.lfh(), &c.lfh);
   ApplyHlsd(config.hlsd(), &c.hlsd);
@@ -183,6 +182,13 @@ absl::StatusOr<planning::PlannerConfig> ParsePlannerConfig(
     return ConfigError(name, s.message());
   if (absl::Status s = ValidatePlanners(c); !s.ok()) return ConfigError(name, s.message());
   return c;
+}
+
+absl::StatusOr<planning::PlannerConfig> ParsePlannerConfig(
+    absl::string_view text, absl::string_view name, const planning::PlannerConfig& defaults) {
+  pb::PlannerConfig config;
+  if (absl::Status s = ParseConfigText(text, name, &config); !s.ok()) return s;
+  return ApplyPlannerConfig(config, name, defaults);
 }
 
 absl::StatusOr<planning::PlannerConfig> LoadPlannerConfig(const std::string& path,

@@ -7,6 +7,7 @@
 #include "absl/strings/string_view.h"
 #include "core/navigation/navigator.h"
 #include "core/planning/planner_factory.h"
+#include "mirage/config/v1/planner.pb.h"
 
 namespace mirage::proto_convert {
 
@@ -18,6 +19,12 @@ namespace mirage::proto_convert {
 absl::StatusOr<planning::PlannerConfig> ParsePlannerConfig(absl::string_view text,
                                                            absl::string_view name,
                                                            const planning::PlannerConfig& defaults);
+
+// The same for a parsed message (e.g. the planner section of a server config); errors name
+// 'name'.
+absl::StatusOr<planning::PlannerConfig> ApplyPlannerConfig(
+    const config::v1::PlannerConfig& config, absl::string_view name,
+    const planning::PlannerConfig& defaults);
 
 // Reads and parses a planner config file; an empty path gives the validated defaults.
 absl::StatusOr<planning::PlannerConfig> LoadPlannerConfig(const std::string& path,
