@@ -10,6 +10,7 @@ PACKAGES=(
   libcairo2-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
+  python3 python3-grpcio python3-protobuf
 )
 
 missing=()

@@ -98,6 +98,13 @@ add_test(NAME online_commands
                  $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models)
 set_tests_properties(online_commands PROPERTIES TIMEOUT 120)
 
+# End-to-end: the Python example client (examples/python/) against a real server, with Debian's
+# /usr/bin/python3, python3-grpcio and python3-protobuf.
+add_test(NAME python_client
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples/python_client_test.sh
+                 $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models)
+set_tests_properties(python_client PROPERTIES TIMEOUT 120)
+
 # Style: every C++ source is clang-formatted (.clang-format).
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
