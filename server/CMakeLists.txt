@@ -14,6 +14,19 @@ mirage_library(server_lib
     status_map.cc
   DEPS mirage::grpc_api mirage::proto_convert mirage::planning mirage::logging)
 
+# Prometheus metrics: registry, the server's families and the /metrics HTTP endpoint (no gRPC),
+# and the gRPC server interceptor that records every RPC into them.
+mirage_library(server_metrics
+  SOURCES
+    metrics/http_endpoint.cc
+    metrics/metrics_registry.cc
+    metrics/server_metrics.cc
+  DEPS absl::flat_hash_map absl::flat_hash_set absl::hash absl::synchronization absl::status
+       absl::statusor absl::strings absl::span Threads::Threads)
+mirage_library(server_metrics_grpc
+  SOURCES metrics/metrics_interceptor.cc
+  DEPS mirage::server_metrics mirage::grpc_api)
+
 add_executable(mirage-server server_main.cc)
 target_link_libraries(mirage-server PRIVATE mirage::server_lib gRPC::grpc++_reflection CLI11::CLI11)
 mirage_set_warnings(mirage-server)

@@ -84,6 +84,14 @@ target_compile_definitions(server_end_to_end_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(server_end_to_end_test mirage-server)
 
+# The server's Prometheus metrics: registry and families, the /metrics endpoint over real sockets,
+# and the interceptor inside a real in-process gRPC server.
+mirage_test(metrics_registry_test server/metrics_registry_test.cc DEPS mirage::server_metrics)
+mirage_test(server_metrics_test server/server_metrics_test.cc DEPS mirage::server_metrics)
+mirage_test(http_endpoint_test server/http_endpoint_test.cc DEPS mirage::server_metrics)
+mirage_test(metrics_interceptor_test server/metrics_interceptor_test.cc
+            DEPS mirage::server_metrics_grpc mirage::grpc_health)
+
 # End-to-end: the real `mirage` binary, run as a user would.
 add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/cli_end_to_end_test.sh $<TARGET_FILE:mirage>)
