@@ -17,8 +17,9 @@ mirage_library(render
 # The client side of the planning service (gRPC): the CLI's online commands and the robot bridge.
 mirage_library(service_client
   SOURCES
+    service/channel.cc
     service/planner_client.cc
-  DEPS mirage::grpc_api mirage::grpc_health absl::status absl::statusor)
+  DEPS mirage::grpc_api mirage::grpc_health mirage::common absl::status absl::statusor)
 
 # The `mirage` command line.
 mirage_library(commands
@@ -33,6 +34,8 @@ mirage_library(commands
     commands/health_command.cc
     commands/policies_command.cc
     commands/progress.cc
+    commands/reload_command.cc
+    commands/server_options.cc
     commands/render_command.cc
     commands/train_command.cc
   DEPS mirage::render mirage::proto_convert mirage::eval mirage::planning mirage::service_client

@@ -14,6 +14,8 @@
 
 #include "absl/strings/str_format.h"
 #include "client/commands/commands.h"
+#include "client/commands/server_options.h"
+#include "client/service/channel.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
 
 namespace mirage::client {
@@ -22,7 +24,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct BenchOptions {
-  std::string server = "127.0.0.1:50051";
+  ChannelOptions server;
   std::string policy = "hlsd-1.0";
   int concurrency = 1;
   int connections = 1;
@@ -133,10 +135,13 @@ const char* CodeName(grpc::StatusCode c) {
 int RunBench(const BenchOptions& o) {
   std::vector<std::unique_ptr<v1::Planner::Stub>> stubs;
   for (int k = 0; k < o.connections; ++k) {
-    grpc::ChannelArguments args;
-    args.SetInt("grpc.channel_id", k);  // distinct channels: distinct connections
-    stubs.push_back(v1::Planner::NewStub(
-        grpc::CreateCustomChannel(o.server, grpc::InsecureChannelCredentials(), args)));
+    // Distinct channel ids: distinct connections.
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = MakeChannel(o.server, k + 1);
+    if (!channel.ok()) {
+      std::fprintf(stderr, "mirage bench: %s\n", std::string(channel.status().message()).c_str());
+      return 2;
+    }
+    stubs.push_back(v1::Planner::NewStub(*channel));
   }
   const v1::PlanRequest request = BenchRequest(o.policy);
   std::atomic<int64_t> issued{0};
@@ -221,7 +226,7 @@ void RegisterBench(CLI::App* app, int* exit_code) {
       "one PlanStream session each) for a duration or a count, then report count, QPS,\n"
       "latency percentiles and the status codes (ghz-style). Exits 1 if any request failed");
   auto o = std::make_shared<BenchOptions>();
-  cmd->add_option("-s,--server", o->server, "host:port of a mirage-server")->capture_default_str();
+  AddServerOptions(cmd, &o->server);
   cmd->add_option("-p,--policy", o->policy, "Policy name")->capture_default_str();
   cmd->add_option("-c,--concurrency", o->concurrency, "Workers (threads), each one in flight")
       ->capture_default_str()

@@ -17,6 +17,7 @@ void RegisterPolicies(CLI::App* app, int* exit_code);
 void RegisterHealth(CLI::App* app, int* exit_code);
 void RegisterPlan(CLI::App* app, int* exit_code);
 void RegisterBench(CLI::App* app, int* exit_code);
+void RegisterReload(CLI::App* app, int* exit_code);
 
 }  // namespace mirage::client
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "client/commands/commands.h"
+#include "client/commands/server_options.h"
 #include "client/service/planner_client.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
@@ -18,17 +19,22 @@ void RegisterHealth(CLI::App* app, int* exit_code) {
       "Check a planning server's health (grpc.health.v1): the whole server, or one policy.\n"
       "Prints SERVING or NOT_SERVING; exits 0 only when serving");
   struct Options {
-    std::string server = "127.0.0.1:50051";
+    ChannelOptions server;
     std::string policy;
     double timeout = 5.0;
   };
   auto o = std::make_shared<Options>();
-  cmd->add_option("-s,--server", o->server, "host:port of a mirage-server")->capture_default_str();
+  AddServerOptions(cmd, &o->server);
   cmd->add_option("-p,--policy", o->policy, "A policy name (default: the whole server)");
   cmd->add_option("--timeout", o->timeout, "Deadline, seconds")->capture_default_str();
   cmd->callback([o, exit_code] {
-    auto stub = grpc::health::v1::Health::NewStub(
-        grpc::CreateChannel(o->server, grpc::InsecureChannelCredentials()));
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = MakeChannel(o->server);
+    if (!channel.ok()) {
+      std::fprintf(stderr, "mirage health: %s\n", std::string(channel.status().message()).c_str());
+      *exit_code = 2;
+      return;
+    }
+    auto stub = grpc::health::v1::Health::NewStub(*channel);
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() +
                          std::chrono::milliseconds(static_cast<int64_t>(o->timeout * 1000)));
@@ -38,7 +44,7 @@ void RegisterHealth(CLI::App* app, int* exit_code) {
     const grpc::Status s = stub->Check(&context, request, &response);
     if (!s.ok()) {
       std::fprintf(stderr, "mirage health: %s\n",
-                   std::string(FromGrpcStatus(s, o->server).message()).c_str());
+                   std::string(FromGrpcStatus(s, o->server.target).message()).c_str());
       *exit_code = 1;
       return;
     }

@@ -12,6 +12,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "client/commands/commands.h"
+#include "client/commands/server_options.h"
 #include "client/service/planner_client.h"
 #include "core/common/atomic_file.h"
 #include "proto/convert/plan_request.h"
@@ -89,7 +90,7 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
       "One planning cycle through a server: a scan (from a text file of ranges, or an open\n"
       "field), a goal and a velocity in; the command, mode and diagnostics out");
   struct Options {
-    std::string server = "127.0.0.1:50051";
+    ChannelOptions server;
     std::string policy = "hlsd-1.0";
     std::string scan;
     bool open = false;
@@ -104,7 +105,7 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  cmd->add_option("-s,--server", o->server, "host:port of a mirage-server")->capture_default_str();
+  AddServerOptions(cmd, &o->server);
   cmd->add_option("-p,--policy", o->policy, "Policy name (mirage policies lists them)")
       ->capture_default_str();
   auto* scan =
@@ -159,8 +160,9 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
     request.mutable_velocity()->set_v(o->velocity[0]);
     request.mutable_velocity()->set_w(o->velocity[1]);
     request.set_max_speed(o->max_speed);
-    PlannerClient client(o->server);
-    absl::StatusOr<v1::PlanResponse> r = client.Plan(request, o->timeout);
+    absl::StatusOr<PlannerClient> client = PlannerClient::Connect(o->server);
+    if (!client.ok()) return fail(client.status(), 2);
+    absl::StatusOr<v1::PlanResponse> r = client->Plan(request, o->timeout);
     if (!r.ok()) return fail(r.status(), 1);
     const v1::Diagnostics& d = r->diagnostics();
     if (o->json) {

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "client/commands/commands.h"
+#include "client/commands/server_options.h"
 #include "client/service/planner_client.h"
 
 namespace mirage::client {
@@ -10,13 +11,14 @@ namespace mirage::client {
 void RegisterPolicies(CLI::App* app, int* exit_code) {
   CLI::App* cmd = app->add_subcommand(
       "policies", "List a planning server's policies: name, kind, LiDAR layout, model version");
-  auto server = std::make_shared<std::string>("127.0.0.1:50051");
+  auto server = std::make_shared<ChannelOptions>();
   auto timeout = std::make_shared<double>(5.0);
-  cmd->add_option("-s,--server", *server, "host:port of a mirage-server")->capture_default_str();
+  AddServerOptions(cmd, server.get());
   cmd->add_option("--timeout", *timeout, "Deadline, seconds")->capture_default_str();
   cmd->callback([server, timeout, exit_code] {
-    PlannerClient client(*server);
-    absl::StatusOr<v1::ListPoliciesResponse> r = client.ListPolicies(*timeout);
+    absl::StatusOr<PlannerClient> client = PlannerClient::Connect(*server);
+    absl::StatusOr<v1::ListPoliciesResponse> r =
+        client.ok() ? client->ListPolicies(*timeout) : client.status();
     if (!r.ok()) {
       std::fprintf(stderr, "mirage policies: %s\n", std::string(r.status().message()).c_str());
       *exit_code = 1;

@@ -8,6 +8,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "client/service/channel.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
 
 namespace mirage::client {
@@ -19,13 +20,21 @@ absl::Status FromGrpcStatus(const grpc::Status& status, const std::string& targe
 // the CLI's online commands and the robot bridge.
 class PlannerClient {
  public:
-  // 'target' is host:port; the channel connects lazily.
+  // 'target' is host:port, plaintext; the channel connects lazily.
   explicit PlannerClient(const std::string& target);
+  // Over 'channel' (see MakeChannel); 'target' names the server in error messages.
+  PlannerClient(std::shared_ptr<grpc::Channel> channel, std::string target);
+  // A client for 'options' (TLS files read now): MakeChannel's errors.
+  static absl::StatusOr<PlannerClient> Connect(const ChannelOptions& options);
 
   absl::StatusOr<v1::ListPoliciesResponse> ListPolicies(double timeout_s);
   absl::StatusOr<v1::PlanResponse> Plan(const v1::PlanRequest& request, double timeout_s);
+  // Hallucinated scans for a trajectory (inspection; a large answer takes a while to build).
+  absl::StatusOr<v1::HallucinateResponse> Hallucinate(const v1::HallucinateRequest& request,
+                                                      double timeout_s);
 
   const std::string& target() const { return target_; }
+  const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
 
  private:
   std::string target_;

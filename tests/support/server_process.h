@@ -68,6 +68,11 @@ class ServerProcess {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
+  // Sends 'signal' (e.g. SIGHUP: reload) to the running server.
+  void Signal(int signal) const {
+    if (pid_ > 0) kill(pid_, signal);
+  }
+
   int port() const { return port_; }
   std::string target() const { return "127.0.0.1:" + std::to_string(port_); }
 

@@ -1,0 +1,24 @@
+#include "client/commands/server_options.h"
+
+namespace mirage::client {
+
+void AddServerOptions(CLI::App* cmd, ChannelOptions* o) {
+  cmd->add_option("-s,--server", o->target, "host:port of a mirage-server")
+      ->capture_default_str()
+      ->group("Server");
+  cmd->add_flag("--tls", o->tls, "Use TLS with the system's root certificates")->group("Server");
+  cmd->add_option("--tls-ca", o->ca_file, "PEM CA the server's certificate must chain to (TLS)")
+      ->check(CLI::ExistingFile)
+      ->group("Server");
+  cmd->add_option("--tls-cert", o->cert_file, "PEM client certificate (mutual TLS)")
+      ->check(CLI::ExistingFile)
+      ->group("Server");
+  cmd->add_option("--tls-key", o->key_file, "PEM key of the client certificate")
+      ->check(CLI::ExistingFile)
+      ->group("Server");
+  cmd->add_option("--tls-server-name", o->server_name,
+                  "Name expected in the server's certificate (default: the host of --server)")
+      ->group("Server");
+}
+
+}  // namespace mirage::client
