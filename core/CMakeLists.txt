@@ -37,6 +37,7 @@ mirage_library(hallucination
     hallucination/range_sampler.cc
     hallucination/sample_builder.cc
     hallucination/swept_footprint.cc
+    hallucination/trajectory_hallucination.cc
   DEPS mirage::data Threads::Threads)
 # The per-beam slab loops vectorise only when the compiler may ignore floating-point traps;
 # Mirage never enables FP exceptions, so this changes no result.

@@ -44,6 +44,8 @@ mirage_test(range_sampler_test core/hallucination/range_sampler_test.cc
 mirage_test(optimality_test core/hallucination/optimality_test.cc DEPS mirage::hallucination)
 mirage_test(sample_builder_test core/hallucination/sample_builder_test.cc
             DEPS mirage::hallucination)
+mirage_test(trajectory_hallucination_test core/hallucination/trajectory_hallucination_test.cc
+            DEPS mirage::hallucination)
 mirage_test(backprop_test core/nn/backprop_test.cc DEPS mirage::nn)
 mirage_test(trainer_test core/nn/trainer_test.cc DEPS mirage::nn)
 mirage_test(half_matrix_test core/nn/half_matrix_test.cc DEPS mirage::proto_convert)
