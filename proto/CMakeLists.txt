@@ -14,6 +14,7 @@ target_link_libraries(mirage_proto PUBLIC protobuf::libprotobuf)
 mirage_library(proto_convert
   SOURCES
     convert/config_text.cc
+    convert/hallucinate_request.cc
     convert/model_file.cc
     convert/pipeline_config.cc
     convert/plan_request.cc

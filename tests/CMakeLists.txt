@@ -85,6 +85,7 @@ mirage_test(server_end_to_end_test server/server_end_to_end_test.cc
 target_compile_definitions(server_end_to_end_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(server_end_to_end_test mirage-server)
+mirage_test(hallucinate_request_test proto/hallucinate_request_test.cc DEPS mirage::proto_convert)
 
 # The server's config, logging, reload/admin, deadlines and TLS.
 mirage_test(server_config_test server/server_config_test.cc DEPS mirage::server_lib)
