@@ -58,10 +58,14 @@ grpc::Status PlannerService::PlanStream(
   return grpc::Status::OK;
 }
 
-grpc::Status PlannerService::Hallucinate(grpc::ServerContext*, const v1::HallucinateRequest*,
-                                         v1::HallucinateResponse*) {
-  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
-                      "Hallucinate is not served yet (issue 5); use `mirage render` offline");
+grpc::Status PlannerService::Hallucinate(grpc::ServerContext* context,
+                                         const v1::HallucinateRequest* request,
+                                         v1::HallucinateResponse* response) {
+  // The server's hallucination settings are the pipeline defaults (what the models train on).
+  static const hallucination::HallucinationConfig kDefaults;
+  return HandleHallucinate(
+      *request, kDefaults, hallucinate_limits(), [context] { return context->IsCancelled(); },
+      response);
 }
 
 grpc::Status PlannerService::ListPolicies(grpc::ServerContext*, const v1::ListPoliciesRequest*,

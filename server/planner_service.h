@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "mirage/v1/planner_service.grpc.pb.h"
+#include "server/hallucinate_rpc.h"
 #include "server/policy_registry.h"
 
 namespace mirage::server {
@@ -19,6 +20,16 @@ class PlannerService final : public v1::Planner::Service {
 
   void SetRegistry(std::shared_ptr<const PolicyRegistry> registry);
   std::shared_ptr<const PolicyRegistry> registry() const;
+  // Limits of Hallucinate (the response budget is the server's max message size); defaults to
+  // 4 MiB. May be called while serving.
+  void SetHallucinateLimits(const HallucinateLimits& limits) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    hallucinate_limits_ = limits;
+  }
+  HallucinateLimits hallucinate_limits() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return hallucinate_limits_;
+  }
 
   grpc::Status Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
                     v1::PlanResponse* response) override;
@@ -37,6 +48,7 @@ class PlannerService final : public v1::Planner::Service {
 
   mutable std::mutex mutex_;
   std::shared_ptr<const PolicyRegistry> registry_;  // guarded by mutex_
+  HallucinateLimits hallucinate_limits_;            // guarded by mutex_
 };
 
 }  // namespace mirage::server

@@ -86,6 +86,12 @@ target_compile_definitions(server_end_to_end_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(server_end_to_end_test mirage-server)
 mirage_test(hallucinate_request_test proto/hallucinate_request_test.cc DEPS mirage::proto_convert)
+mirage_test(hallucinate_rpc_test server/hallucinate_rpc_test.cc DEPS mirage::server_lib)
+mirage_test(hallucinate_end_to_end_test server/hallucinate_end_to_end_test.cc
+            DEPS mirage::grpc_api mirage::proto_convert)
+target_compile_definitions(hallucinate_end_to_end_test
+                           PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
+add_dependencies(hallucinate_end_to_end_test mirage-server)
 
 # The server's config, logging, reload/admin, deadlines and TLS.
 mirage_test(server_config_test server/server_config_test.cc DEPS mirage::server_lib)
