@@ -29,6 +29,7 @@ mirage_library(commands
     commands/common_options.cc
     commands/eval_command.cc
     commands/hallucinate_command.cc
+    commands/hallucinate_online.cc
     commands/inspect_command.cc
     commands/plan_command.cc
     commands/health_command.cc

@@ -123,6 +123,10 @@ add_test(NAME online_commands
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/online_commands_test.sh $<TARGET_FILE:mirage>
                  $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models)
 set_tests_properties(online_commands PROPERTIES TIMEOUT 120)
+add_test(NAME hallucinate_online
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/hallucinate_online_test.sh
+                 $<TARGET_FILE:mirage> $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models)
+set_tests_properties(hallucinate_online PROPERTIES TIMEOUT 120)
 
 # End-to-end: the Python example client (examples/python/) against a real server, with Debian's
 # /usr/bin/python3, python3-grpcio and python3-protobuf.

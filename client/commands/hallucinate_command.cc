@@ -5,7 +5,9 @@
 #include "absl/strings/str_format.h"
 #include "client/commands/commands.h"
 #include "client/commands/common_options.h"
+#include "client/commands/hallucinate_online.h"
 #include "client/commands/progress.h"
+#include "client/commands/server_options.h"
 #include "core/data/run_file.h"
 #include "core/data/sample_file.h"
 #include "core/hallucination/sample_builder.h"
@@ -56,25 +58,62 @@ int RunHallucinate(const HallucinateOptions& o) {
 
 void RegisterHallucinate(CLI::App* app, int* exit_code) {
   auto options = std::make_shared<HallucinateOptions>();
+  auto online = std::make_shared<HallucinateOnlineOptions>();
   CLI::App* cmd = app->add_subcommand(
       "hallucinate",
       "Turn a recorded run into training samples by hallucinating obstacles.\n"
       "most-constrained (LfH): everything outside the plan's swept footprint is obstacle.\n"
       "minimal (HLSD): the representative minimal set, with augmented scans sampled between\n"
-      "per-beam min and max ranges. Each sample: (scan, local goal, velocity) -> (v, w).");
+      "per-beam min and max ranges. Each sample: (scan, local goal, velocity) -> (v, w).\n"
+      "With -s/--server HOST:PORT, asks a mirage-server (mirage.v1.Planner/Hallucinate)\n"
+      "for the configuration at --record, sending the run's poses and velocities from there\n"
+      "on, and draws its answer to --out (.png or .svg) as `mirage render` does: both\n"
+      "techniques side by side unless --technique picks one, the minimal one with its min/max\n"
+      "envelopes and --scans sampled scans.");
+  AddServerOptions(cmd, &online->server);
+  CLI::Option* server = cmd->get_option("--server");
   cmd->add_option("--run", options->run, "Recorded-run file from `mirage collect`")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--technique,-t", options->technique, "most-constrained (lfh) or minimal (hlsd)")
+  cmd->add_option("--technique,-t", options->technique,
+                  "most-constrained (lfh) or minimal (hlsd); with --server also both (its default)")
       ->capture_default_str();
   cmd->add_option("--config", options->config, "Pipeline config (text-proto)")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)
+      ->excludes(server);
+  cmd->add_option("--record", online->record,
+                  "With --server: record index of the configuration to draw")
+      ->capture_default_str()
+      ->needs(server);
+  cmd->add_option("--scans", online->scans,
+                  "With --server: sampled scans to ask for and draw (minimal technique)")
+      ->check(CLI::Range(0, 8))
+      ->capture_default_str()
+      ->needs(server);
+  cmd->add_option("--timeout", online->timeout_s, "With --server: deadline, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->needs(server);
   cmd->add_option("--seed", options->seed, "Random seed of the augmentation")
       ->capture_default_str();
   cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(0, 64));
-  cmd->add_option("--out,-o", options->out, "Output sample file")->required();
-  cmd->callback([options, exit_code] { *exit_code = RunHallucinate(*options); });
+      ->check(CLI::Range(0, 64))
+      ->excludes(server);
+  CLI::Option* technique = cmd->get_option("--technique");
+  cmd->add_option("--out,-o", options->out,
+                  "Output sample file; with --server the picture (.png or .svg)")
+      ->required();
+  cmd->callback([options, online, server, technique, exit_code] {
+    if (server->count() == 0) {
+      *exit_code = RunHallucinate(*options);
+      return;
+    }
+    online->run = options->run;
+    online->out = options->out;
+    online->seed = options->seed;
+    online->technique = technique->count() > 0 ? options->technique : "both";
+    *exit_code = RunHallucinateOnline(*online);
+  });
 }
 
 }  // namespace mirage::client
