@@ -28,5 +28,6 @@ mirage_library(server_metrics_grpc
   DEPS mirage::server_metrics mirage::grpc_api)
 
 add_executable(mirage-server server_main.cc)
-target_link_libraries(mirage-server PRIVATE mirage::server_lib gRPC::grpc++_reflection CLI11::CLI11)
+target_link_libraries(mirage-server PRIVATE mirage::server_lib mirage::server_metrics_grpc
+                                            gRPC::grpc++_reflection CLI11::CLI11)
 mirage_set_warnings(mirage-server)

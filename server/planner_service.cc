@@ -3,9 +3,25 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "proto/convert/plan_request.h"
+#include "server/logging.h"
 #include "server/status_map.h"
 
 namespace mirage::server {
+
+namespace {
+
+// A failed call, at debug level (a client's bad request is not the server's problem).
+grpc::Status Logged(const char* method, const std::string& policy, grpc::Status status) {
+  if (!status.ok() && logging::Enabled(logging::Level::kDebug)) {
+    logging::Debug("request failed", {{"method", method},
+                                      {"policy", policy},
+                                      {"code", static_cast<int>(status.error_code())},
+                                      {"error", status.error_message()}});
+  }
+  return status;
+}
+
+}  // namespace
 
 PlannerService::PlannerService(std::shared_ptr<const PolicyRegistry> registry)
     : registry_(std::move(registry)) {}
@@ -40,7 +56,7 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
 grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
                                   v1::PlanResponse* response) {
   if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
-  return PlanOnce(*registry(), *request, response);
+  return Logged("Plan", request->policy(), PlanOnce(*registry(), *request, response));
 }
 
 grpc::Status PlannerService::PlanStream(
@@ -52,7 +68,7 @@ grpc::Status PlannerService::PlanStream(
     v1::PlanResponse response;
     // A bad message ends the stream with its status: the robot must not act on a stale reply.
     grpc::Status s = PlanOnce(*registry(), request, &response);
-    if (!s.ok()) return s;
+    if (!s.ok()) return Logged("PlanStream", request.policy(), std::move(s));
     if (!stream->Write(response)) break;  // the client went away
   }
   return grpc::Status::OK;
@@ -63,9 +79,10 @@ grpc::Status PlannerService::Hallucinate(grpc::ServerContext* context,
                                          v1::HallucinateResponse* response) {
   // The server's hallucination settings are the pipeline defaults (what the models train on).
   static const hallucination::HallucinationConfig kDefaults;
-  return HandleHallucinate(
-      *request, kDefaults, hallucinate_limits(), [context] { return context->IsCancelled(); },
-      response);
+  return Logged("Hallucinate", "",
+                HandleHallucinate(
+                    *request, kDefaults, hallucinate_limits(),
+                    [context] { return context->IsCancelled(); }, response));
 }
 
 grpc::Status PlannerService::ListPolicies(grpc::ServerContext*, const v1::ListPoliciesRequest*,

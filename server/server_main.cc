@@ -5,16 +5,21 @@
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "core/common/version.h"
 #include "server/admin_service.h"
 #include "server/logging.h"
+#include "server/metrics/http_endpoint.h"
+#include "server/metrics/metrics_interceptor.h"
+#include "server/metrics/server_metrics.h"
 #include "server/model_reloader.h"
 #include "server/planner_service.h"
 #include "server/server_config.h"
@@ -24,6 +29,7 @@ namespace {
 
 namespace server = mirage::server;
 namespace logging = mirage::server::logging;
+namespace metrics = mirage::server::metrics;
 
 struct Flags {
   std::string config_path;
@@ -41,6 +47,15 @@ absl::StatusOr<server::ServerSettings> LoadSettings(const Flags& flags) {
   if (!flags.log_level.empty()) s->log_level = flags.log_level;
   if (absl::Status v = s->Validate(); !v.ok()) return v;
   return s;
+}
+
+// What mirage_model_info reports for 'registry'.
+std::vector<metrics::ModelInfo> ModelInfos(const server::PolicyRegistry& registry) {
+  std::vector<metrics::ModelInfo> models;
+  for (const auto& [name, planner] : registry.planners()) {
+    models.push_back({name, planner->info().kind, planner->info().version});
+  }
+  return models;
 }
 
 int Run(const Flags& flags) {
@@ -70,6 +85,15 @@ int Run(const Flags& flags) {
     return 2;
   }
   server::PlannerService service(*registry);
+  server::HallucinateLimits hallucinate_limits;
+  hallucinate_limits.max_response_bytes = static_cast<size_t>(settings->limits.max_message_bytes);
+  hallucinate_limits.max_configurations = settings->limits.max_hallucinate_configurations;
+  hallucinate_limits.max_samples = settings->limits.max_hallucinate_samples;
+  service.SetHallucinateLimits(hallucinate_limits);
+
+  metrics::MetricsRegistry metrics_registry;
+  metrics::ServerMetrics server_metrics(&metrics_registry, mirage::kMirageVersion);
+  server_metrics.SetModels(ModelInfos(**registry));
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -78,6 +102,12 @@ int Run(const Flags& flags) {
   builder.AddListeningPort(settings->address, *credentials, &port);
   server::ApplyTransportSettings(*settings, &builder);
   builder.RegisterService(&service);
+  if (!settings->metrics_address.empty()) {
+    // Every RPC is counted and timed (health and reflection too) by the interceptor.
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> creators;
+    creators.push_back(metrics::MakeMetricsInterceptorFactory(&server_metrics));
+    builder.experimental().SetInterceptorCreators(std::move(creators));
+  }
   const Flags reload_flags = flags;
   server::ModelReloader reloader(
       [reload_flags]() -> absl::StatusOr<std::shared_ptr<const server::PolicyRegistry>> {
@@ -85,7 +115,11 @@ int Run(const Flags& flags) {
         if (!s.ok()) return s.status();
         return server::PolicyRegistry::Load(s->models_dir, s->planner);
       },
-      &service);
+      &service,
+      [&server_metrics](bool ok, const server::PolicyRegistry& now) {
+        server_metrics.RecordReload(ok);
+        if (ok) server_metrics.SetModels(ModelInfos(now));
+      });
   server::AdminService admin(&reloader);
   if (settings->reload_rpc) builder.RegisterService(&admin);
   std::unique_ptr<grpc::Server> grpc_server = builder.BuildAndStart();
@@ -97,9 +131,37 @@ int Run(const Flags& flags) {
   reloader.AttachHealth(health);
   reloader.ReportServing();
 
+  std::atomic<bool> stopping{false};
+  std::unique_ptr<metrics::HttpEndpoint> metrics_endpoint;
+  if (!settings->metrics_address.empty()) {
+    metrics::HttpEndpointOptions options;
+    if (!metrics::HttpEndpoint::ParseAddress(settings->metrics_address, &options)) {
+      logging::Error("metrics.address is not host:port", {{"address", settings->metrics_address}});
+      grpc_server->Shutdown();
+      return 2;
+    }
+    options.healthy = [&stopping] { return !stopping.load(); };
+    absl::StatusOr<std::unique_ptr<metrics::HttpEndpoint>> endpoint =
+        metrics::HttpEndpoint::Start(options, &metrics_registry);
+    if (!endpoint.ok()) {
+      logging::Error("cannot serve metrics", {{"error", std::string(endpoint.status().message())}});
+      grpc_server->Shutdown();
+      return 1;
+    }
+    metrics_endpoint = *std::move(endpoint);
+  }
+
+  // stdout: the "listening on" line first (scripts read the port from it), then the metrics
+  // address when there is one.
   const std::string host = settings->address.substr(0, settings->address.rfind(':'));
   std::printf("mirage-server %s: %zu policies; listening on %s:%d\n", mirage::kMirageVersion,
               (*registry)->Names().size(), host.c_str(), port);
+  if (metrics_endpoint != nullptr) {
+    const std::string metrics_host =
+        settings->metrics_address.substr(0, settings->metrics_address.rfind(':'));
+    std::printf("mirage-server: metrics on http://%s:%d/metrics\n", metrics_host.c_str(),
+                metrics_endpoint->port());
+  }
   std::fflush(stdout);
   logging::Info(
       "serving",
@@ -123,6 +185,7 @@ int Run(const Flags& flags) {
         continue;
       }
       logging::Info("draining", {{"signal", sig}, {"timeout_s", settings->drain_timeout_s}});
+      stopping = true;
       health->Shutdown();  // every service NOT_SERVING from here on
       grpc_server->Shutdown(
           std::chrono::system_clock::now() +
@@ -132,6 +195,7 @@ int Run(const Flags& flags) {
   });
   grpc_server->Wait();
   waiter.join();
+  if (metrics_endpoint != nullptr) metrics_endpoint->Stop();
   logging::Info("stopped");
   return 0;
 }
