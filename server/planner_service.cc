@@ -55,6 +55,7 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
 
 grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
                                   v1::PlanResponse* response) {
+  const CallScope scope(&in_flight_);
   if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
   return Logged("Plan", request->policy(), PlanOnce(*registry(), *request, response));
 }
@@ -62,6 +63,7 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
 grpc::Status PlannerService::PlanStream(
     grpc::ServerContext* context,
     grpc::ServerReaderWriter<v1::PlanResponse, v1::PlanRequest>* stream) {
+  const CallScope scope(&in_flight_);
   v1::PlanRequest request;
   while (stream->Read(&request)) {
     if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
@@ -70,6 +72,10 @@ grpc::Status PlannerService::PlanStream(
     grpc::Status s = PlanOnce(*registry(), request, &response);
     if (!s.ok()) return Logged("PlanStream", request.policy(), std::move(s));
     if (!stream->Write(response)) break;  // the client went away
+    if (draining_) {
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                          "server shutting down: continue the session on another replica");
+    }
   }
   return grpc::Status::OK;
 }
@@ -79,6 +85,7 @@ grpc::Status PlannerService::Hallucinate(grpc::ServerContext* context,
                                          v1::HallucinateResponse* response) {
   // The server's hallucination settings are the pipeline defaults (what the models train on).
   static const hallucination::HallucinationConfig kDefaults;
+  const CallScope scope(&in_flight_);
   return Logged("Hallucinate", "",
                 HandleHallucinate(
                     *request, kDefaults, hallucinate_limits(),

@@ -1,6 +1,7 @@
 #ifndef MIRAGE_SERVER_PLANNER_SERVICE_H_
 #define MIRAGE_SERVER_PLANNER_SERVICE_H_
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 
@@ -31,6 +32,13 @@ class PlannerService final : public v1::Planner::Service {
     return hallucinate_limits_;
   }
 
+  // Graceful shutdown: from here on each PlanStream ends with UNAVAILABLE ("draining") after
+  // answering its next message, so robots move to another replica at a cycle boundary instead
+  // of holding this one until the drain deadline. Other calls are answered as usual.
+  void BeginDrain() { draining_ = true; }
+  // Plan, PlanStream and Hallucinate calls running now (streams count while open).
+  int in_flight() const { return in_flight_.load(); }
+
   grpc::Status Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
                     v1::PlanResponse* response) override;
   grpc::Status PlanStream(
@@ -46,6 +54,20 @@ class PlannerService final : public v1::Planner::Service {
   grpc::Status PlanOnce(const PolicyRegistry& registry, const v1::PlanRequest& request,
                         v1::PlanResponse* response) const;
 
+  // Counts a call in in_flight_ while it lives.
+  class CallScope {
+   public:
+    explicit CallScope(std::atomic<int>* count) : count_(count) { ++*count_; }
+    ~CallScope() { --*count_; }
+    CallScope(const CallScope&) = delete;
+    CallScope& operator=(const CallScope&) = delete;
+
+   private:
+    std::atomic<int>* count_;
+  };
+
+  std::atomic<int> in_flight_{0};
+  std::atomic<bool> draining_{false};
   mutable std::mutex mutex_;
   std::shared_ptr<const PolicyRegistry> registry_;  // guarded by mutex_
   HallucinateLimits hallucinate_limits_;            // guarded by mutex_

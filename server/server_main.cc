@@ -187,9 +187,17 @@ int Run(const Flags& flags) {
       logging::Info("draining", {{"signal", sig}, {"timeout_s", settings->drain_timeout_s}});
       stopping = true;
       health->Shutdown();  // every service NOT_SERVING from here on
-      grpc_server->Shutdown(
-          std::chrono::system_clock::now() +
-          std::chrono::microseconds(static_cast<int64_t>(settings->drain_timeout_s * 1e6)));
+      service.BeginDrain();
+      // Calls in flight get the drain time; gRPC's own Shutdown(deadline) would also wait for
+      // idle connections to close, so the server waits for its calls and then shuts down.
+      const auto deadline =
+          std::chrono::steady_clock::now() +
+          std::chrono::microseconds(static_cast<int64_t>(settings->drain_timeout_s * 1e6));
+      while (service.in_flight() > 0 && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      logging::Info("shutting down", {{"calls_cancelled", service.in_flight()}});
+      grpc_server->Shutdown(std::chrono::system_clock::now());
       return;
     }
   });

@@ -22,9 +22,9 @@ absl::StatusOr<planning::PlannerConfig> ParsePlannerConfig(absl::string_view tex
 
 // The same for a parsed message (e.g. the planner section of a server config); errors name
 // 'name'.
-absl::StatusOr<planning::PlannerConfig> ApplyPlannerConfig(
-    const config::v1::PlannerConfig& config, absl::string_view name,
-    const planning::PlannerConfig& defaults);
+absl::StatusOr<planning::PlannerConfig> ApplyPlannerConfig(const config::v1::PlannerConfig& config,
+                                                           absl::string_view name,
+                                                           const planning::PlannerConfig& defaults);
 
 // Reads and parses a planner config file; an empty path gives the validated defaults.
 absl::StatusOr<planning::PlannerConfig> LoadPlannerConfig(const std::string& path,

@@ -204,8 +204,7 @@ TEST_F(ServerAdminTest, CancelledStreamsEndAndTheServerCarriesOn) {
   EXPECT_EQ(server_.Stop(), 0);  // no call left hanging: the drain finishes
 }
 
-TEST_F(ServerAdminTest, ShutdownReportsNotServingThenStops) {
-  // A stream open at SIGTERM is drained (ended by the server), not left hanging.
+TEST_F(ServerAdminTest, ShutdownEndsStreamsAtACycleBoundaryAndExitsPromptly) {
   grpc::ClientContext context;
   context.set_deadline(In(20));
   auto stream = planner_->PlanStream(&context);
@@ -213,9 +212,28 @@ TEST_F(ServerAdminTest, ShutdownReportsNotServingThenStops) {
   ASSERT_TRUE(stream->Write(Request("hlsd-1.0")));
   ASSERT_TRUE(stream->Read(&response));
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(server_.Stop(), 0);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+  server_.Signal(SIGTERM);
+  // Health goes NOT_SERVING at once (or the server is already gone).
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_NE(Health(""), HealthCheckResponse::SERVING);
+  // The next cycle is still answered, then the stream ends with UNAVAILABLE so the robot can
+  // move to another replica.
+  ASSERT_TRUE(stream->Write(Request("hlsd-1.0")));
+  EXPECT_TRUE(stream->Read(&response));
   EXPECT_FALSE(stream->Read(&response));
+  const grpc::Status s = stream->Finish();
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAVAILABLE) << s.error_message();
+  EXPECT_EQ(server_.Stop(), 0);
+  // Well within the 5 s drain: nothing was left in flight.
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+}
+
+TEST_F(ServerAdminTest, IdleConnectionsDoNotHoldUpShutdown) {
+  v1::PlanResponse response;
+  ASSERT_TRUE(Plan("hlsd-1.0", &response).ok());  // the channel stays open
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(server_.Stop(), 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
 }
 
 }  // namespace
