@@ -12,3 +12,7 @@ mirage_benchmark(nn_bench nn_bench.cc DEPS mirage::nn)
 mirage_benchmark(navigation_bench navigation_bench.cc DEPS mirage::navigation mirage::sim)
 mirage_benchmark(planning_bench planning_bench.cc DEPS mirage::planning mirage::proto_convert mirage::sim)
 target_compile_definitions(planning_bench PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Metrics: counter increments, histogram observations, a scrape's rendering and the gRPC
+# interceptor's overhead per RPC (server/metrics/).
+mirage_benchmark(metrics_bench metrics_bench.cc DEPS mirage::server_metrics_grpc)

@@ -21,7 +21,7 @@ mirage_library(server_metrics
     metrics/http_endpoint.cc
     metrics/metrics_registry.cc
     metrics/server_metrics.cc
-  DEPS absl::flat_hash_map absl::flat_hash_set absl::hash absl::synchronization absl::status
+  DEPS absl::flat_hash_map absl::flat_hash_set absl::hash absl::status
        absl::statusor absl::strings absl::span Threads::Threads)
 mirage_library(server_metrics_grpc
   SOURCES metrics/metrics_interceptor.cc

@@ -256,6 +256,7 @@ HttpEndpoint::~HttpEndpoint() {
 }
 
 void HttpEndpoint::Stop() {
+  std::lock_guard<std::mutex> lock(stop_mutex_);
   if (!stopping_.exchange(true)) {
     const char byte = 0;
     [[maybe_unused]] const ssize_t n = ::write(wake_write_, &byte, 1);
@@ -297,9 +298,12 @@ void HttpEndpoint::Run() {
     c.state = Connection::State::kWriting;
     flush(c);
   };
+  // Reads what is there (64 KiB at most per call, so that a client that floods cannot starve
+  // the others); answers once the request head is complete.
   auto read_some = [&](Connection& c) {
     char buf[4096];
-    while (c.fd >= 0 && c.state != Connection::State::kWriting) {
+    for (int round = 0; round < 16 && c.fd >= 0 && c.state != Connection::State::kWriting;
+         ++round) {
       const ssize_t n = ::recv(c.fd, buf, sizeof(buf), MSG_DONTWAIT);
       if (n < 0 && errno == EINTR) continue;
       if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return;

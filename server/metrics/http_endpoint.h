@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -42,7 +43,8 @@ class HttpEndpoint {
 
   // The bound port (the chosen one when the options said 0).
   int port() const { return port_; }
-  // Closes the listener and every connection; returns within a few milliseconds. Idempotent.
+  // Closes every connection and stops accepting; returns within a few milliseconds. Idempotent
+  // and thread-safe.
   void Stop();
 
   // Parses "host:port" or "[v6]:port" (port 0..65535) into 'options'; false when malformed.
@@ -60,6 +62,7 @@ class HttpEndpoint {
   const int wake_read_;  // a pipe: Stop() writes a byte to wake poll()
   const int wake_write_;
   std::atomic<bool> stopping_{false};
+  std::mutex stop_mutex_;  // serialises Stop() callers around the join
   std::thread thread_;
 };
 

@@ -67,13 +67,15 @@ class MetricsInterceptor final : public grpc::experimental::Interceptor {
   }
 
  private:
-  // The code the client saw: a call it cancelled or let expire ends so, whatever the handler
-  // returned.
+  // DEADLINE_EXCEEDED when the deadline passed before the status went out, as the client saw it
+  // (the handler may have returned OK into the void). A client's own cancellation is not told
+  // apart: the only way, ServerContext::IsCancelled(), costs ~40 us per call in gRPC 1.51's
+  // synchronous server (bench/metrics_bench.cc).
   int FinalCode(grpc::StatusCode sent) const {
-    if (context_ == nullptr || !context_->IsCancelled()) return sent;
-    return std::chrono::system_clock::now() >= context_->deadline()
-               ? grpc::StatusCode::DEADLINE_EXCEEDED
-               : grpc::StatusCode::CANCELLED;
+    if (context_ != nullptr && std::chrono::system_clock::now() >= context_->deadline()) {
+      return grpc::StatusCode::DEADLINE_EXCEEDED;
+    }
+    return sent;
   }
 
   void Finish(int code) {
@@ -99,7 +101,6 @@ class MetricsInterceptor final : public grpc::experimental::Interceptor {
 
 grpc::experimental::Interceptor* MetricsInterceptorFactory::CreateServerInterceptor(
     ServerRpcInfo* info) {
-  const bool streaming = info->type() != ServerRpcInfo::Type::UNARY;
   // gRPC hands calls to unregistered methods to a generic handler (bidi streaming, a generic
   // context) under the client's method name: count them under one label, or any client could
   // add series at will. The synchronous server's own fallback is named "unknown" already.
@@ -111,6 +112,7 @@ grpc::experimental::Interceptor* MetricsInterceptorFactory::CreateServerIntercep
               dynamic_cast<grpc::GenericServerContext*>(context) != nullptr;
   }
   const absl::string_view method = unknown ? absl::string_view(kUnknownMethodLabel) : name;
+  const bool streaming = !unknown && info->type() != ServerRpcInfo::Type::UNARY;
   return new MetricsInterceptor(metrics_, info->server_context(), method, streaming);
 }
 

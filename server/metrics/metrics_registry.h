@@ -5,14 +5,13 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
+#include <shared_mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "absl/base/thread_annotations.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/string_view.h"
-#include "absl/synchronization/mutex.h"
 #include "absl/types/span.h"
 
 namespace mirage::server::metrics {
@@ -117,10 +116,6 @@ struct LabelValuesEq {
   }
 };
 
-// The series of one metric, one child per distinct tuple of label values (one value per label
-// name, in order). Lookups take a reader lock and hash the values (no allocation once the child
-// exists): look a child up once and keep the reference on hot paths. References stay valid until
-// the child is removed (Remove, Clear, ReplaceAll) or the registry is destroyed.
 template <typename T>
 class Family;
 // Every child of a gauge family replaced at once by 'series' (label values, value), so that a
@@ -129,6 +124,10 @@ class Family;
 void ReplaceAll(Family<Gauge>* family,
                 const std::vector<std::pair<std::vector<std::string>, double>>& series);
 
+// The series of one metric, one child per distinct tuple of label values (one value per label
+// name, in order). Lookups take a reader lock and hash the values (no allocation once the child
+// exists): look a child up once and keep the reference on hot paths. References stay valid until
+// the child is removed (Remove, Clear, ReplaceAll) or the registry is destroyed.
 template <typename T>
 class Family final : public FamilyBase {
  public:
@@ -162,10 +161,10 @@ class Family final : public FamilyBase {
   };
 
   const std::vector<double> bounds_;  // histograms only
-  mutable absl::Mutex mutex_;
+  mutable std::shared_mutex mutex_;   // readers: lookups and rendering
   using ChildMap =
       absl::flat_hash_map<std::vector<std::string>, Child, LabelValuesHash, LabelValuesEq>;
-  ChildMap children_ ABSL_GUARDED_BY(mutex_);
+  ChildMap children_;  // guarded by mutex_
 };
 
 extern template class Family<Counter>;
@@ -199,8 +198,8 @@ class MetricsRegistry {
  private:
   void Register(std::unique_ptr<FamilyBase> family);
 
-  mutable absl::Mutex mutex_;
-  std::vector<std::unique_ptr<FamilyBase>> families_ ABSL_GUARDED_BY(mutex_);
+  mutable std::shared_mutex mutex_;                    // readers: lookups and rendering
+  std::vector<std::unique_ptr<FamilyBase>> families_;  // guarded by mutex_
 };
 
 // 'count' bounds start, start*factor, ... (start > 0, factor > 1).

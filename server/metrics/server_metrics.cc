@@ -1,5 +1,7 @@
 #include "server/metrics/server_metrics.h"
 
+#include <mutex>
+
 #include "absl/hash/hash.h"
 
 namespace mirage::server::metrics {
@@ -100,18 +102,18 @@ absl::string_view ServerMetrics::PolicyLabelLocked(absl::string_view policy) con
 }
 
 std::string ServerMetrics::PolicyLabel(absl::string_view policy) const {
-  absl::ReaderMutexLock lock(&mutex_);
+  std::shared_lock<std::shared_mutex> lock(mutex_);
   return std::string(PolicyLabelLocked(policy));
 }
 
 ServerMetrics::RequestSeries& ServerMetrics::ForRequest(absl::string_view method,
                                                         absl::string_view policy) {
   {
-    absl::ReaderMutexLock lock(&mutex_);
+    std::shared_lock<std::shared_mutex> lock(mutex_);
     auto it = series_.find(Key(method, PolicyLabelLocked(policy)));
     if (it != series_.end()) return *it->second;
   }
-  absl::MutexLock lock(&mutex_);
+  std::unique_lock<std::shared_mutex> lock(mutex_);
   const absl::string_view label = PolicyLabelLocked(policy);
   auto it = series_.find(Key(method, label));
   if (it != series_.end()) return *it->second;
@@ -126,7 +128,7 @@ ServerMetrics::RequestSeries& ServerMetrics::ForRequest(absl::string_view method
 void ServerMetrics::RecordPlannerCompute(absl::string_view policy, double seconds) {
   Histogram* histogram = nullptr;
   {
-    absl::ReaderMutexLock lock(&mutex_);
+    std::shared_lock<std::shared_mutex> lock(mutex_);
     histogram = &compute_->WithLabels({PolicyLabelLocked(policy)});
   }
   histogram->Observe(seconds);
@@ -140,7 +142,7 @@ void ServerMetrics::SetModels(const std::vector<ModelInfo>& models) {
     policies.insert(m.policy);
   }
   ReplaceAll(model_info_, series);
-  absl::MutexLock lock(&mutex_);
+  std::unique_lock<std::shared_mutex> lock(mutex_);
   policies_.swap(policies);
 }
 

@@ -4,15 +4,14 @@
 #include <array>
 #include <atomic>
 #include <memory>
+#include <shared_mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "absl/base/thread_annotations.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/string_view.h"
-#include "absl/synchronization/mutex.h"
 #include "server/metrics/metrics_registry.h"
 
 namespace mirage::server::metrics {
@@ -97,9 +96,8 @@ class ServerMetrics {
   std::string PolicyLabel(absl::string_view policy) const;
 
  private:
-  // Requires mutex_ (reader or writer).
-  absl::string_view PolicyLabelLocked(absl::string_view policy) const
-      ABSL_SHARED_LOCKS_REQUIRED(mutex_);
+  // The caller holds mutex_ (shared or exclusive).
+  absl::string_view PolicyLabelLocked(absl::string_view policy) const;
 
   CounterFamily* requests_;
   HistogramFamily* duration_;
@@ -121,11 +119,11 @@ class ServerMetrics {
     bool operator()(Key a, Key b) const { return a == b; }
   };
 
-  mutable absl::Mutex mutex_;
-  absl::flat_hash_set<std::string> policies_ ABSL_GUARDED_BY(mutex_);
+  mutable std::shared_mutex mutex_;            // shared: lookups; exclusive: inserts, SetModels
+  absl::flat_hash_set<std::string> policies_;  // guarded by mutex_
   absl::flat_hash_map<std::pair<std::string, std::string>, std::unique_ptr<RequestSeries>, KeyHash,
                       KeyEq>
-      series_ ABSL_GUARDED_BY(mutex_);
+      series_;  // guarded by mutex_
 };
 
 }  // namespace mirage::server::metrics

@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <random>
 #include <string>
@@ -243,6 +244,22 @@ TEST_F(HttpEndpointTest, ClientsThatVanishOrSendGarbageNeverHurtIt) {
     rude.Send("GET /metrics HTTP/1.1\r\nHost: x\r\n\r\n");
   }
   EXPECT_THAT(Get("/metrics"), StartsWith("HTTP/1.1 200 "));
+}
+
+TEST_F(HttpEndpointTest, AFloodingClientDoesNotStarveOthers) {
+  std::atomic<bool> done{false};
+  std::thread flood([&] {
+    Client c(endpoint_->port());
+    const std::string junk(64 * 1024, 'x');
+    while (!done.load() && c.Send(junk)) {
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const Clock::time_point t0 = Clock::now();
+  for (int i = 0; i < 5; ++i) EXPECT_THAT(Get("/metrics"), StartsWith("HTTP/1.1 200 "));
+  EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(1000));
+  done = true;
+  flood.join();
 }
 
 TEST(HttpEndpointStartTest, BusyPortIsUnavailable) {
