@@ -25,6 +25,7 @@ mirage_library(service_client
 mirage_library(commands
   SOURCES
     commands/bench_command.cc
+    commands/bench_load.cc
     commands/collect_command.cc
     commands/common_options.cc
     commands/eval_command.cc

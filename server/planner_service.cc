@@ -53,31 +53,69 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
   return grpc::Status::OK;
 }
 
-grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
-                                  v1::PlanResponse* response) {
+grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* context,
+                                               const v1::PlanRequest* request,
+                                               v1::PlanResponse* response) {
   const CallScope scope(&in_flight_);
-  if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
-  return Logged("Plan", request->policy(), PlanOnce(*registry(), *request, response));
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (context->IsCancelled()) {
+    reactor->Finish(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled"));
+  } else {
+    reactor->Finish(Logged("Plan", request->policy(), PlanOnce(*registry(), *request, response)));
+  }
+  return reactor;
 }
 
-grpc::Status PlannerService::PlanStream(
-    grpc::ServerContext* context,
-    grpc::ServerReaderWriter<v1::PlanResponse, v1::PlanRequest>* stream) {
-  const CallScope scope(&in_flight_);
-  v1::PlanRequest request;
-  while (stream->Read(&request)) {
-    if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
-    v1::PlanResponse response;
-    // A bad message ends the stream with its status: the robot must not act on a stale reply.
-    grpc::Status s = PlanOnce(*registry(), request, &response);
-    if (!s.ok()) return Logged("PlanStream", request.policy(), std::move(s));
-    if (!stream->Write(response)) break;  // the client went away
-    if (draining_) {
-      return grpc::Status(grpc::StatusCode::UNAVAILABLE,
-                          "server shutting down: continue the session on another replica");
-    }
+// One PlanStream session: read a request, plan, write the response, read the next. A bad
+// message ends the stream with its status (the robot must not act on a stale reply); so does
+// draining, after the next answered cycle.
+class PlannerService::StreamReactor final
+    : public grpc::ServerBidiReactor<v1::PlanRequest, v1::PlanResponse> {
+ public:
+  explicit StreamReactor(PlannerService* service)
+      : service_(service), scope_(&service->in_flight_) {
+    StartRead(&request_);
   }
-  return grpc::Status::OK;
+
+  void OnReadDone(bool ok) override {
+    if (!ok) {  // the client closed its side, or the call was cancelled
+      Finish(grpc::Status::OK);
+      return;
+    }
+    response_.Clear();
+    grpc::Status s = service_->PlanOnce(*service_->registry(), request_, &response_);
+    if (!s.ok()) {
+      Finish(Logged("PlanStream", request_.policy(), std::move(s)));
+      return;
+    }
+    StartWrite(&response_);
+  }
+
+  void OnWriteDone(bool ok) override {
+    if (!ok) {  // the client went away
+      Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the client went away"));
+      return;
+    }
+    if (service_->draining_) {
+      Finish(grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                          "server shutting down: continue the session on another replica"));
+      return;
+    }
+    StartRead(&request_);
+  }
+
+  void OnDone() override { delete this; }
+
+ private:
+  PlannerService* service_;
+  CallScope scope_;
+  v1::PlanRequest request_;
+  v1::PlanResponse response_;
+};
+
+grpc::ServerBidiReactor<v1::PlanRequest, v1::PlanResponse>* PlannerService::PlanStream(
+    grpc::CallbackServerContext*) {
+  return new StreamReactor(this);
 }
 
 grpc::Status PlannerService::Hallucinate(grpc::ServerContext* context,

@@ -11,11 +11,18 @@
 
 namespace mirage::server {
 
+// The service's method kinds: Plan and PlanStream on gRPC's callback API (the planning runs on
+// the thread that received the message, with no hand-off to a handler thread: the fast path),
+// Hallucinate and ListPolicies synchronous (Hallucinate may compute for seconds and must not
+// hold a callback thread).
+using PlannerServiceBase = v1::Planner::WithCallbackMethod_Plan<
+    v1::Planner::WithCallbackMethod_PlanStream<v1::Planner::Service>>;
+
 // mirage.v1.Planner over a PolicyRegistry. Each method converts the request, calls the core
 // planner and maps the status; nothing is kept between calls (state travels in the requests).
 // The registry can be swapped while serving (a reload); calls in flight keep the one they
 // started with.
-class PlannerService final : public v1::Planner::Service {
+class PlannerService final : public PlannerServiceBase {
  public:
   explicit PlannerService(std::shared_ptr<const PolicyRegistry> registry);
 
@@ -39,17 +46,19 @@ class PlannerService final : public v1::Planner::Service {
   // Plan, PlanStream and Hallucinate calls running now (streams count while open).
   int in_flight() const { return in_flight_.load(); }
 
-  grpc::Status Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
-                    v1::PlanResponse* response) override;
-  grpc::Status PlanStream(
-      grpc::ServerContext* context,
-      grpc::ServerReaderWriter<v1::PlanResponse, v1::PlanRequest>* stream) override;
+  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext* context,
+                                 const v1::PlanRequest* request,
+                                 v1::PlanResponse* response) override;
+  grpc::ServerBidiReactor<v1::PlanRequest, v1::PlanResponse>* PlanStream(
+      grpc::CallbackServerContext* context) override;
   grpc::Status Hallucinate(grpc::ServerContext* context, const v1::HallucinateRequest* request,
                            v1::HallucinateResponse* response) override;
   grpc::Status ListPolicies(grpc::ServerContext* context, const v1::ListPoliciesRequest* request,
                             v1::ListPoliciesResponse* response) override;
 
  private:
+  class StreamReactor;
+
   // One cycle for 'request' against 'registry'.
   grpc::Status PlanOnce(const PolicyRegistry& registry, const v1::PlanRequest& request,
                         v1::PlanResponse* response) const;

@@ -2,17 +2,16 @@
 #include <grpcpp/grpcpp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <limits>
 #include <map>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "client/commands/bench_load.h"
 #include "client/commands/commands.h"
 #include "client/commands/server_options.h"
 #include "client/service/channel.h"
@@ -20,8 +19,6 @@
 
 namespace mirage::client {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 struct BenchOptions {
   ChannelOptions server;
@@ -33,12 +30,6 @@ struct BenchOptions {
   bool stream = false;
   double timeout = 1.0;  // per request, s
   bool json = false;
-};
-
-// What one worker saw.
-struct WorkerResult {
-  std::vector<double> latency_us;  // successful requests
-  std::map<grpc::StatusCode, int64_t> codes;
 };
 
 // An open-field 720-beam request with a cylinder ahead: the typical work of one cycle.
@@ -60,51 +51,6 @@ v1::PlanRequest BenchRequest(const std::string& policy) {
   r.mutable_goal()->mutable_robot_frame()->set_y(0.5);
   r.mutable_velocity()->set_v(0.5);
   return r;
-}
-
-// Takes a ticket for one more request; false when the run is over.
-bool Ticket(const BenchOptions& o, std::atomic<int64_t>* issued, Clock::time_point end) {
-  if (o.count > 0) return issued->fetch_add(1) < o.count;
-  return Clock::now() < end;
-}
-
-void UnaryWorker(const BenchOptions& o, v1::Planner::Stub* stub, const v1::PlanRequest& request,
-                 std::atomic<int64_t>* issued, Clock::time_point end, WorkerResult* out) {
-  while (Ticket(o, issued, end)) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() +
-                         std::chrono::microseconds(static_cast<int64_t>(o.timeout * 1e6)));
-    v1::PlanResponse response;
-    const Clock::time_point t0 = Clock::now();
-    const grpc::Status s = stub->Plan(&context, request, &response);
-    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-    ++out->codes[s.error_code()];
-    if (s.ok()) out->latency_us.push_back(us);
-  }
-}
-
-void StreamWorker(const BenchOptions& o, v1::Planner::Stub* stub, v1::PlanRequest request,
-                  std::atomic<int64_t>* issued, Clock::time_point end, WorkerResult* out) {
-  while (Ticket(o, issued, end)) {  // a stream per session; a new one after an error
-    grpc::ClientContext context;
-    auto stream = stub->PlanStream(&context);
-    bool first = true;
-    grpc::Status s;
-    while (first || Ticket(o, issued, end)) {
-      first = false;
-      const Clock::time_point t0 = Clock::now();
-      v1::PlanResponse response;
-      if (!stream->Write(request) || !stream->Read(&response)) break;
-      out->latency_us.push_back(
-          std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-      ++out->codes[grpc::StatusCode::OK];
-      request.set_planner_state(response.planner_state());
-    }
-    stream->WritesDone();
-    s = stream->Finish();
-    if (!s.ok()) ++out->codes[s.error_code()];
-    request.clear_planner_state();
-  }
 }
 
 const char* CodeName(grpc::StatusCode c) {
@@ -144,32 +90,18 @@ int RunBench(const BenchOptions& o) {
     stubs.push_back(v1::Planner::NewStub(*channel));
   }
   const v1::PlanRequest request = BenchRequest(o.policy);
-  std::atomic<int64_t> issued{0};
-  std::vector<WorkerResult> results(static_cast<size_t>(o.concurrency));
-  const Clock::time_point start = Clock::now();
-  const Clock::time_point end =
-      start + std::chrono::microseconds(static_cast<int64_t>(o.duration * 1e6));
-  std::vector<std::thread> workers;
-  for (int w = 0; w < o.concurrency; ++w) {
-    v1::Planner::Stub* stub = stubs[static_cast<size_t>(w % o.connections)].get();
-    WorkerResult* out = &results[static_cast<size_t>(w)];
-    workers.emplace_back([&o, stub, &request, &issued, end, out] {
-      if (o.stream) {
-        StreamWorker(o, stub, request, &issued, end, out);
-      } else {
-        UnaryWorker(o, stub, request, &issued, end, out);
-      }
-    });
-  }
-  for (std::thread& t : workers) t.join();
-  const double total_s = std::chrono::duration<double>(Clock::now() - start).count();
-
-  std::vector<double> all;
-  std::map<grpc::StatusCode, int64_t> codes;
-  for (const WorkerResult& r : results) {
-    all.insert(all.end(), r.latency_us.begin(), r.latency_us.end());
-    for (const auto& [c, n] : r.codes) codes[c] += n;
-  }
+  std::vector<v1::Planner::Stub*> stub_ptrs;
+  for (const auto& stub : stubs) stub_ptrs.push_back(stub.get());
+  LoadSpec spec;
+  spec.concurrency = o.concurrency;
+  spec.count = o.count;
+  spec.duration_s = o.duration;
+  spec.stream = o.stream;
+  spec.timeout_s = o.timeout;
+  LoadResult result = RunLoad(spec, stub_ptrs, request);
+  std::vector<double>& all = result.latency_us;
+  const std::map<grpc::StatusCode, int64_t>& codes = result.codes;
+  const double total_s = result.total_s;
   std::sort(all.begin(), all.end());
   int64_t count = 0;
   for (const auto& [c, n] : codes) count += n;
@@ -228,7 +160,8 @@ void RegisterBench(CLI::App* app, int* exit_code) {
   auto o = std::make_shared<BenchOptions>();
   AddServerOptions(cmd, &o->server);
   cmd->add_option("-p,--policy", o->policy, "Policy name")->capture_default_str();
-  cmd->add_option("-c,--concurrency", o->concurrency, "Workers (threads), each one in flight")
+  cmd->add_option("-c,--concurrency", o->concurrency,
+                  "Workers, each with one request (or one stream session) in flight")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--connections", o->connections, "gRPC connections shared by the workers")

@@ -13,24 +13,24 @@ expect_fail() {  # expect_fail "what" "needle in stderr" cmd...
   echo "ok: $what"
 }
 
-"$MIRAGE" --help | grep -q "collect" || fail "--help lists no commands"
+"$MIRAGE" --help | grep >/dev/null "collect" || fail "--help lists no commands"
 for c in collect hallucinate train render inspect; do
   "$MIRAGE" "$c" --help >/dev/null || fail "$c --help"
 done
 
 "$MIRAGE" collect --dataset d1.0 --duration 30 --seed 3 --out "$WORK/d1.run" | tee "$WORK/collect.txt"
 grep -q "1501 records" "$WORK/collect.txt" || fail "30 s at 50 Hz should be 1501 records"
-"$MIRAGE" inspect "$WORK/d1.run" | grep -q "recorded run, data set d1.0, seed 3" || fail "inspect run"
+"$MIRAGE" inspect "$WORK/d1.run" | grep >/dev/null "recorded run, data set d1.0, seed 3" || fail "inspect run"
 
 "$MIRAGE" hallucinate --run "$WORK/d1.run" -t minimal --out "$WORK/d1.min" --threads 2
 "$MIRAGE" hallucinate --run "$WORK/d1.run" -t most-constrained --out "$WORK/d1.mc"
-"$MIRAGE" inspect "$WORK/d1.min" | grep -q "technique minimal" || fail "inspect minimal samples"
-"$MIRAGE" inspect "$WORK/d1.mc" | grep -q "technique most-constrained" || fail "inspect mc samples"
+"$MIRAGE" inspect "$WORK/d1.min" | grep >/dev/null "technique minimal" || fail "inspect minimal samples"
+"$MIRAGE" inspect "$WORK/d1.mc" | grep >/dev/null "technique most-constrained" || fail "inspect mc samples"
 
 # Same seed, same bytes; the files are complete (no temporary left behind).
 "$MIRAGE" hallucinate --run "$WORK/d1.run" -t minimal --out "$WORK/d1.min2" --threads 1
 cmp "$WORK/d1.min" "$WORK/d1.min2" || fail "hallucinate is not repeatable across thread counts"
-ls "$WORK" | grep -q "\.tmp\." && fail "temporary files left behind"
+ls "$WORK" | grep >/dev/null "\.tmp\." && fail "temporary files left behind"
 
 # Training: a short run of the real command; the model and its learning curve are written.
 printf 'train { max_epochs: 2 batch_size: 64 }\n' > "$WORK/train.textproto"
@@ -38,14 +38,14 @@ printf 'train { max_epochs: 2 batch_size: 64 }\n' > "$WORK/train.textproto"
   --out "$WORK/t.model" | tee "$WORK/train.txt"
 grep -q "validation loss" "$WORK/train.txt" || fail "train printed no losses"
 [ -s "$WORK/t.model.curve.png" ] || fail "no learning curve"
-"$MIRAGE" inspect "$WORK/t.model" | grep -q "model 't'" || fail "inspect model"
+"$MIRAGE" inspect "$WORK/t.model" | grep >/dev/null "model 't'" || fail "inspect model"
 head -c 5000 "$WORK/t.model" > "$WORK/cut.model"
 expect_fail "truncated model" "cut.model: truncated" "$MIRAGE" inspect "$WORK/cut.model"
 expect_fail "run as samples" "holds recorded run, expected training samples" \
   "$MIRAGE" train --samples "$WORK/d1.run" --out "$WORK/never"
 
 "$MIRAGE" render --run "$WORK/d1.run" --sample 200 --out "$WORK/pic.png"
-head -c 8 "$WORK/pic.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "not a PNG"
+head -c 8 "$WORK/pic.png" | od -An -tx1 | grep >/dev/null "89 50 4e 47 0d 0a 1a 0a" || fail "not a PNG"
 "$MIRAGE" render --run "$WORK/d1.run" --sample 200 -t minimal --out "$WORK/pic.svg"
 grep -q "<svg" "$WORK/pic.svg" || fail "not an SVG"
 

@@ -17,7 +17,7 @@ expect_fail() {  # expect_fail "what" "needle in stderr" cmd...
   echo "ok: $what"
 }
 
-"$MIRAGE" eval --help | grep -q -- "--world-list" || fail "eval --help lists no --world-list"
+"$MIRAGE" eval --help | grep >/dev/null -- "--world-list" || fail "eval --help lists no --world-list"
 
 "$MIRAGE" eval --policy dwa --worlds "$WORLDS" --world-list 1,2 --seeds 1 --threads 2 \
   --out "$WORK/results" >"$WORK/table.txt" 2>"$WORK/progress.txt"
@@ -27,10 +27,10 @@ for f in runs.csv summary.json trajectories/world_001_seed_1.csv trajectories/wo
          pictures/world_001.png pictures/world_002.png; do
   [ -s "$D/$f" ] || fail "missing or empty $f"
 done
-head -1 "$D/runs.csv" | grep -q "^world,seed,success,collision,timeout,time,score,score_4_8," \
+head -1 "$D/runs.csv" | grep >/dev/null "^world,seed,success,collision,timeout,time,score,score_4_8," \
   || fail "runs.csv header: $(head -1 "$D/runs.csv")"
 [ "$(tail -n +2 "$D/runs.csv" | wc -l)" -eq 2 ] || fail "runs.csv should have 2 rows"
-tail -n +2 "$D/runs.csv" | cut -d, -f1,2 | tr '\n' ' ' | grep -q "^1,1 2,1 $" \
+tail -n +2 "$D/runs.csv" | cut -d, -f1,2 | tr '\n' ' ' | grep >/dev/null "^1,1 2,1 $" \
   || fail "runs.csv rows are not worlds 1 and 2, seed 1"
 [ "$(head -1 "$D/trajectories/world_001_seed_1.csv")" = "t,x,y,yaw" ] || fail "trajectory header"
 /usr/bin/python3 -c '
@@ -41,11 +41,11 @@ assert s["runs"] == 2 and s["worlds"] == [1, 2] and s["seeds"] == 1, s
 assert 0 <= s["success_rate"] <= 1 and s["mirage_version"], s
 assert "eval" in s["command_line"] and s["wall_time_s"] > 0, s
 ' "$D/summary.json" || fail "summary.json"
-head -c 8 "$D/pictures/world_001.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" \
+head -c 8 "$D/pictures/world_001.png" | od -An -tx1 | grep >/dev/null "89 50 4e 47 0d 0a 1a 0a" \
   || fail "world_001.png is not a PNG"
 grep -q "^dwa " "$WORK/table.txt" || fail "no table row for dwa"
 grep -q "2/2 runs" "$WORK/progress.txt" || fail "no progress on stderr"
-ls -R "$WORK/results" | grep -q "\.tmp\." && fail "temporary files left behind"
+ls -R "$WORK/results" | grep >/dev/null "\.tmp\." && fail "temporary files left behind"
 echo "ok: eval dwa on worlds 1,2"
 
 # --quiet prints no progress; --no-pictures draws none.
