@@ -68,6 +68,14 @@ class ServerProcess {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
+  // The next line the server prints on stdout (e.g. the metrics URL after the listening line);
+  // empty at end of output.
+  std::string ReadLine() {
+    char line[512];
+    if (out_ == nullptr || std::fgets(line, sizeof(line), out_) == nullptr) return "";
+    return line;
+  }
+
   // Sends 'signal' (e.g. SIGHUP: reload) to the running server.
   void Signal(int signal) const {
     if (pid_ > 0) kill(pid_, signal);

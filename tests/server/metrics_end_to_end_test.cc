@@ -1,0 +1,126 @@
+// End-to-end: a real mirage-server process with metrics on, scraped over HTTP like Prometheus
+// does, after real calls through the client library.
+#include <arpa/inet.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <string>
+
+#include "client/service/planner_client.h"
+#include "mirage/v1/admin_service.grpc.pb.h"
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace mirage {
+namespace {
+
+// GET 'path' from 127.0.0.1:'port'; the whole response (status line, headers, body).
+std::string HttpGet(int port, const std::string& path) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string response;
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0) {
+    const std::string request = "GET " + path + " HTTP/1.1\r\nHost: localhost\r\n\r\n";
+    if (send(fd, request.data(), request.size(), MSG_NOSIGNAL) ==
+        static_cast<ssize_t>(request.size())) {
+      char buffer[4096];
+      ssize_t n = 0;
+      while ((n = recv(fd, buffer, sizeof(buffer), 0)) > 0) {
+        response.append(buffer, static_cast<size_t>(n));
+      }
+    }
+  }
+  close(fd);
+  return response;
+}
+
+class MetricsEndToEndTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string config = dir_.path() + "/server.textproto";
+    std::ofstream(config) << "metrics { address: \"127.0.0.1:0\" }\n";
+    std::string line;
+    ASSERT_TRUE(server_.Start(
+        MIRAGE_SERVER_BINARY,
+        {"--config", config, "--models", std::string(MIRAGE_SOURCE_DIR) + "/models"}, &line))
+        << line;
+    const std::string metrics_line = server_.ReadLine();
+    const size_t colon = metrics_line.rfind(':');
+    ASSERT_NE(metrics_line.find("metrics on http://127.0.0.1:"), std::string::npos) << metrics_line;
+    metrics_port_ = std::stoi(metrics_line.substr(colon + 1));
+    client_ = std::make_unique<client::PlannerClient>(server_.target());
+  }
+
+  static v1::PlanRequest Request(const std::string& policy) {
+    v1::PlanRequest r;
+    r.set_policy(policy);
+    v1::LaserScan* s = r.mutable_scan();
+    const float inc = static_cast<float>(2.0 * 2.35619449 / 719.0);
+    s->set_angle_min(-2.35619449f);
+    s->set_angle_increment(inc);
+    s->set_angle_max(-2.35619449f + 719.0f * inc);
+    s->set_range_max(30.0f);
+    for (int i = 0; i < 720; ++i) s->add_ranges(3.0f);
+    r.mutable_goal()->mutable_robot_frame()->set_x(4.0);
+    return r;
+  }
+
+  testing::ScopedTestDir dir_;
+  testing::ServerProcess server_;
+  int metrics_port_ = 0;
+  std::unique_ptr<client::PlannerClient> client_;
+};
+
+TEST_F(MetricsEndToEndTest, CountsRequestsByPolicyAndCodeAndReportsModels) {
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(client_->Plan(Request("hlsd-1.0"), 5.0).ok());
+  EXPECT_EQ(client_->Plan(Request("no-such-policy"), 5.0).status().code(),
+            absl::StatusCode::kNotFound);
+  v1::PlanRequest bad = Request("lfh-1.0");
+  bad.mutable_scan()->set_ranges(7, -1.0f);
+  EXPECT_EQ(client_->Plan(bad, 5.0).status().code(), absl::StatusCode::kInvalidArgument);
+
+  const std::string text = HttpGet(metrics_port_, "/metrics");
+  ASSERT_EQ(text.rfind("HTTP/1.1 200", 0), 0u) << text.substr(0, 200);
+  EXPECT_NE(text.find("text/plain; version=0.0.4"), std::string::npos);
+  for (const char* line : {
+           "mirage_requests_total{method=\"/mirage.v1.Planner/Plan\",policy=\"hlsd-1.0\","
+           "code=\"OK\"} 3\n",
+           "mirage_requests_total{method=\"/mirage.v1.Planner/Plan\",policy=\"_unknown\","
+           "code=\"NOT_FOUND\"} 1\n",
+           "mirage_requests_total{method=\"/mirage.v1.Planner/Plan\",policy=\"lfh-1.0\","
+           "code=\"INVALID_ARGUMENT\"} 1\n",
+           "mirage_request_duration_seconds_count{method=\"/mirage.v1.Planner/Plan\","
+           "policy=\"hlsd-1.0\"} 3\n",
+           "mirage_planner_compute_seconds_count{policy=\"hlsd-1.0\"} 3\n",
+           "mirage_model_info{policy=\"dwa\",kind=\"dwa\",version=\"builtin\"} 1\n",
+           "mirage_build_info{version=\"",
+       }) {
+    EXPECT_NE(text.find(line), std::string::npos) << "missing: " << line;
+  }
+  EXPECT_NE(text.find("mirage_model_info{policy=\"lfh-1.0\",kind=\"lfh\",version=\"lfh-1.0 "),
+            std::string::npos);
+  EXPECT_EQ(text.find("no-such-policy"), std::string::npos);  // no series from client input
+  EXPECT_EQ(HttpGet(metrics_port_, "/healthz").rfind("HTTP/1.1 200", 0), 0u);
+}
+
+TEST_F(MetricsEndToEndTest, CountsReloads) {
+  auto admin =
+      v1::Admin::NewStub(grpc::CreateChannel(server_.target(), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  v1::ReloadModelsResponse response;
+  ASSERT_TRUE(admin->ReloadModels(&context, {}, &response).ok());
+  const std::string text = HttpGet(metrics_port_, "/metrics");
+  EXPECT_NE(text.find("mirage_reloads_total{result=\"success\"} 1\n"), std::string::npos);
+  EXPECT_NE(text.find("mirage_reloads_total{result=\"failure\"} 0\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mirage
