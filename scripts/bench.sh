@@ -2,15 +2,16 @@
 # Builds the release tree and runs every benchmark: Google Benchmark binaries pinned to one core
 # (nn_bench's training steps use both), the full-size pipeline timing, and the training
 # throughput against PyTorch (bench/train_throughput.sh) and the BARN evaluation's speed
-# (bench/eval_speed.sh). Figures go to BENCHMARKS.md by hand.
+# (bench/eval_speed.sh), and the planning service under load (bench/service_bench.sh). Figures
+# go to BENCHMARKS.md by hand.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target mirage ray_cast_bench hallucination_bench nn_bench \
-  navigation_bench planning_bench
+cmake --build --preset release --target mirage mirage-server ray_cast_bench hallucination_bench nn_bench \
+  navigation_bench planning_bench metrics_bench
 lscpu | grep -E "Model name|^CPU\(s\)" || true
-for b in ray_cast_bench hallucination_bench navigation_bench planning_bench; do
+for b in ray_cast_bench hallucination_bench navigation_bench planning_bench metrics_bench; do
   taskset -c 0 "build/release/bench/$b" --benchmark_min_time=1 "$@"
 done
 taskset -c 0 build/release/bench/nn_bench --benchmark_filter='Inference' --benchmark_min_time=1 \
@@ -19,3 +20,4 @@ build/release/bench/nn_bench --benchmark_filter='TrainStep' --benchmark_min_time
 scripts/bench_pipeline.sh build/release
 bench/train_throughput.sh
 bench/eval_speed.sh build/release
+bench/service_bench.sh build/release
