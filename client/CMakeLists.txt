@@ -37,6 +37,7 @@ mirage_library(commands
     commands/policies_command.cc
     commands/progress.cc
     commands/reload_command.cc
+    commands/run_view.cc
     commands/server_options.cc
     commands/render_command.cc
     commands/train_command.cc

@@ -1,6 +1,7 @@
 // `mirage plan`: one planning cycle through a server, for debugging.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "client/commands/commands.h"
+#include "client/commands/run_view.h"
 #include "client/commands/server_options.h"
 #include "client/service/planner_client.h"
 #include "core/common/atomic_file.h"
@@ -87,13 +89,18 @@ std::string Hex(const std::string& bytes) {
 void RegisterPlan(CLI::App* app, int* exit_code) {
   CLI::App* cmd = app->add_subcommand(
       "plan",
-      "One planning cycle through a server: a scan (from a text file of ranges, or an open\n"
-      "field), a goal and a velocity in; the command, mode and diagnostics out");
+      "One planning cycle through a server: a scan (from a text file of ranges, an open field,\n"
+      "or a recorded evaluation run: --world W --trajectory T --time S re-creates what the\n"
+      "robot saw then), a goal and a velocity in; the command, mode and diagnostics out");
   struct Options {
     ChannelOptions server;
     std::string policy = "hlsd-1.0";
     std::string scan;
     bool open = false;
+    std::string world;
+    std::string walls;
+    std::string trajectory;
+    double time = 0.0;
     double angle_min = -2.35619449;
     double angle_increment = 2.0 * 2.35619449 / 719.0;
     double range_min = 0.0;
@@ -111,8 +118,24 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
   auto* scan =
       cmd->add_option("--scan", o->scan, "Text file of ranges (m; 'inf' = no return; '#' comments)")
           ->check(CLI::ExistingFile);
-  cmd->add_flag("--open", o->open, "An open field instead: 720 beams with no return")
-      ->excludes(scan);
+  auto* open = cmd->add_flag("--open", o->open, "An open field instead: 720 beams with no return")
+                   ->excludes(scan);
+  auto* trajectory =
+      cmd->add_option("--trajectory", o->trajectory,
+                      "A run's trajectory from `mirage eval` (trajectories/world_NNN_seed_S.csv):\n"
+                      "the scan, goal and velocity of the robot at --time in --world")
+          ->check(CLI::ExistingFile)
+          ->excludes(scan)
+          ->excludes(open);
+  cmd->add_option("--world", o->world, "The run's BARN world file (world_NNN.txt)")
+      ->check(CLI::ExistingFile)
+      ->needs(trajectory);
+  cmd->add_option("--walls", o->walls,
+                  "Containment walls file (default: WORLD's folder/../containment_walls.txt)")
+      ->check(CLI::ExistingFile)
+      ->needs(trajectory);
+  cmd->add_option("--time", o->time, "Seconds into the run (the trajectory point at or before)")
+      ->needs(trajectory);
   cmd->add_option("--angle-min", o->angle_min, "rad (default: UST-10LX)");
   cmd->add_option("--angle-increment", o->angle_increment, "rad (default: UST-10LX, 720 beams)");
   cmd->add_option("--range-min", o->range_min, "m")->capture_default_str();
@@ -133,11 +156,36 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
       std::fprintf(stderr, "mirage plan: %s\n", std::string(s.message()).c_str());
       *exit_code = code;
     };
-    if (o->scan.empty() && !o->open) {
-      fail(absl::InvalidArgumentError("give --scan FILE or --open"), 2);
+    if (o->scan.empty() && !o->open && o->trajectory.empty()) {
+      fail(absl::InvalidArgumentError("give --scan FILE, --open, or --trajectory with --world"), 2);
       return;
     }
     std::vector<float> ranges(720, std::numeric_limits<float>::infinity());
+    if (!o->trajectory.empty()) {
+      if (o->world.empty())
+        return fail(absl::InvalidArgumentError("--trajectory needs --world"), 2);
+      const std::string walls =
+          o->walls.empty()
+              ? (std::filesystem::path(o->world).parent_path() / ".." / "containment_walls.txt")
+                    .string()
+              : o->walls;
+      absl::StatusOr<RunView> view = ViewFromRun(o->world, walls, o->trajectory, o->time);
+      if (!view.ok()) return fail(view.status(), 1);
+      ranges = view->ranges;
+      o->angle_min = view->lidar.angle_min;
+      o->angle_increment = view->lidar.angle_increment;
+      o->range_min = view->lidar.range_min;
+      o->range_max = view->lidar.range_max;
+      o->goal = {view->goal_in_robot.x, view->goal_in_robot.y};
+      o->velocity = {view->v, view->w};
+      if (!o->json) {
+        std::printf(
+            "run at t = %.2f s: pose (%.3f, %.3f, %.3f), goal (%.3f, %.3f) in the robot "
+            "frame, v %.3f m/s, w %.3f rad/s\n",
+            view->t, view->pose.x, view->pose.y, view->pose.yaw, o->goal[0], o->goal[1],
+            o->velocity[0], o->velocity[1]);
+      }
+    }
     if (!o->scan.empty()) {
       absl::StatusOr<std::string> text = common::ReadFile(o->scan);
       if (!text.ok()) return fail(text.status(), 1);
