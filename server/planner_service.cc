@@ -124,6 +124,14 @@ grpc::Status PlannerService::Hallucinate(grpc::ServerContext* context,
   // The server's hallucination settings are the pipeline defaults (what the models train on).
   static const hallucination::HallucinationConfig kDefaults;
   const CallScope scope(&in_flight_);
+  const CallScope computing(&hallucinating_);
+  if (hallucinating_.load() > max_concurrent_hallucinate_.load()) {
+    return Logged("Hallucinate", "",
+                  grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                               absl::StrCat("the server computes at most ",
+                                            max_concurrent_hallucinate_.load(),
+                                            " Hallucinate requests at once; retry later")));
+  }
   return Logged("Hallucinate", "",
                 HandleHallucinate(
                     *request, kDefaults, hallucinate_limits(),

@@ -34,6 +34,9 @@ class PlannerService final : public PlannerServiceBase {
     std::lock_guard<std::mutex> lock(mutex_);
     hallucinate_limits_ = limits;
   }
+  // At most 'n' Hallucinate calls compute at once (each may take seconds of a core); more get
+  // RESOURCE_EXHAUSTED at once, so one client cannot take every core. Default 1.
+  void SetMaxConcurrentHallucinate(int n) { max_concurrent_hallucinate_ = n; }
   HallucinateLimits hallucinate_limits() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return hallucinate_limits_;
@@ -76,6 +79,8 @@ class PlannerService final : public PlannerServiceBase {
   };
 
   std::atomic<int> in_flight_{0};
+  std::atomic<int> hallucinating_{0};
+  std::atomic<int> max_concurrent_hallucinate_{1};
   std::atomic<bool> draining_{false};
   mutable std::mutex mutex_;
   std::shared_ptr<const PolicyRegistry> registry_;  // guarded by mutex_

@@ -73,6 +73,9 @@ absl::Status ServerSettings::Validate() const {
   if (limits.max_hallucinate_samples < 0 || limits.max_hallucinate_samples > 1024) {
     return absl::InvalidArgumentError("limits.max_hallucinate_samples must be in [0, 1024]");
   }
+  if (limits.max_concurrent_hallucinate < 1 || limits.max_concurrent_hallucinate > 64) {
+    return absl::InvalidArgumentError("limits.max_concurrent_hallucinate must be in [1, 64]");
+  }
   if (!metrics_address.empty() && !IsAddress(metrics_address)) {
     return absl::InvalidArgumentError(
         absl::StrCat("metrics.address '", metrics_address, "' is not host:port"));
@@ -109,6 +112,7 @@ absl::StatusOr<ServerSettings> ParseServerConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(l, max_concurrent_streams, c.limits.max_concurrent_streams);
   MIRAGE_APPLY(l, max_hallucinate_configurations, c.limits.max_hallucinate_configurations);
   MIRAGE_APPLY(l, max_hallucinate_samples, c.limits.max_hallucinate_samples);
+  MIRAGE_APPLY(l, max_concurrent_hallucinate, c.limits.max_concurrent_hallucinate);
   MIRAGE_APPLY(m.metrics(), address, c.metrics_address);
   MIRAGE_APPLY(m.log(), level, c.log_level);
   if (m.log().format() == pb::LogConfig::FORMAT_JSON) {

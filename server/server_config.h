@@ -38,6 +38,7 @@ struct ServerSettings {
     int max_concurrent_streams = 100;
     int max_hallucinate_configurations = 512;
     int max_hallucinate_samples = 64;
+    int max_concurrent_hallucinate = 1;
   } limits;
 
   std::string metrics_address;  // empty: no /metrics

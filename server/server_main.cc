@@ -90,6 +90,7 @@ int Run(const Flags& flags) {
   hallucinate_limits.max_configurations = settings->limits.max_hallucinate_configurations;
   hallucinate_limits.max_samples = settings->limits.max_hallucinate_samples;
   service.SetHallucinateLimits(hallucinate_limits);
+  service.SetMaxConcurrentHallucinate(settings->limits.max_concurrent_hallucinate);
 
   metrics::MetricsRegistry metrics_registry;
   metrics::ServerMetrics server_metrics(&metrics_registry, mirage::kMirageVersion);

@@ -3,10 +3,12 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/hallucination/trajectory_hallucination.h"
@@ -172,6 +174,36 @@ TEST_F(HallucinateEndToEndTest, AnExpiredDeadlineLeavesTheServerServing) {
   request.set_max_configurations(2);
   EXPECT_TRUE(Call(request, &response).ok());
   EXPECT_EQ(response.configurations_size(), 2);
+}
+
+TEST_F(HallucinateEndToEndTest, OnlyOneComputesAtOnceTheRestAreToldToRetry) {
+  v1::HallucinateRequest big = SCurve(v1::TECHNIQUE_MINIMAL, 200.0);
+  big.set_max_configurations(512);
+  std::atomic<bool> done{false};
+  grpc::Status big_status;
+  std::thread worker([&] {
+    v1::HallucinateResponse response;
+    big_status = Call(big, &response);
+    done = true;
+  });
+  v1::HallucinateRequest small = SCurve(v1::TECHNIQUE_MOST_CONSTRAINED, 5.0);
+  small.set_max_configurations(1);
+  bool refused = false;
+  std::string message;
+  while (!done && !refused) {
+    v1::HallucinateResponse response;
+    const grpc::Status s = Call(small, &response);
+    if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+      refused = true;
+      message = s.error_message();
+    }
+  }
+  worker.join();
+  EXPECT_TRUE(big_status.ok()) << big_status.error_message();
+  EXPECT_TRUE(refused) << "the big request finished before a second one was refused";
+  EXPECT_NE(message.find("retry later"), std::string::npos) << message;
+  v1::HallucinateResponse response;
+  EXPECT_TRUE(Call(small, &response).ok());  // free again
 }
 
 }  // namespace

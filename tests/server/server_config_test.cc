@@ -32,6 +32,7 @@ TEST(ServerConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file->limits.max_concurrent_streams, d.limits.max_concurrent_streams);
   EXPECT_EQ(file->limits.max_hallucinate_configurations, d.limits.max_hallucinate_configurations);
   EXPECT_EQ(file->limits.max_hallucinate_samples, d.limits.max_hallucinate_samples);
+  EXPECT_EQ(file->limits.max_concurrent_hallucinate, d.limits.max_concurrent_hallucinate);
   EXPECT_EQ(file->metrics_address, d.metrics_address);
   EXPECT_EQ(file->log_level, d.log_level);
   EXPECT_EQ(file->log_format, d.log_format);
@@ -120,6 +121,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"limits { max_concurrent_streams: 0 }", "max_concurrent_streams"},
         BadConfig{"limits { max_hallucinate_configurations: 0 }", "max_hallucinate_configurations"},
         BadConfig{"limits { max_hallucinate_samples: -1 }", "max_hallucinate_samples"},
+        BadConfig{"limits { max_concurrent_hallucinate: 0 }", "max_concurrent_hallucinate"},
         BadConfig{"metrics { address: \"9464\" }", "metrics.address"},
         BadConfig{"log { level: \"loud\" }", "log.level"},
         BadConfig{"drain_timeout_s: nan", "drain_timeout_s"},
