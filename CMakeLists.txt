@@ -37,6 +37,7 @@ add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(bridge)
 
 if(MIRAGE_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)

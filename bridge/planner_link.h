@@ -1,0 +1,49 @@
+#ifndef MIRAGE_BRIDGE_PLANNER_LINK_H_
+#define MIRAGE_BRIDGE_PLANNER_LINK_H_
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "client/service/channel.h"
+#include "mirage/v1/planner_service.pb.h"
+
+namespace mirage::bridge {
+
+// How the bridge reaches its planning servers.
+struct PlannerLinkOptions {
+  std::vector<std::string> servers;  // host:port of each replica (at least one)
+  ChannelOptions channel;            // TLS files and keepalive (its target is ignored)
+  bool stream = false;               // one PlanStream session per server instead of unary Plan
+  double backoff_initial_s = 0.05;   // a server that failed is skipped this long, doubling...
+  double backoff_max_s = 2.0;        // ...up to this, and retried when it has passed
+};
+
+// The bridge's connection to a set of planning server replicas. Each Plan() goes to the next
+// healthy replica (round-robin; a stream session stays on its replica while it works). A replica
+// that answers UNAVAILABLE (down, draining, unreachable) or does not answer in time is marked
+// down with exponential backoff and the request is retried on the next one, as long as the
+// deadline allows; every other error (INVALID_ARGUMENT, NOT_FOUND, ...) is the answer. Servers
+// are stateless, so any replica can take any cycle (the planner state travels in the request).
+// Not thread-safe: one control loop uses it.
+class PlannerLink {
+ public:
+  virtual ~PlannerLink() = default;
+
+  // InvalidArgument for no servers; TLS file errors from MakeChannel.
+  static absl::StatusOr<std::unique_ptr<PlannerLink>> Create(const PlannerLinkOptions& options);
+
+  // One control cycle's request, answered before 'deadline' or DEADLINE_EXCEEDED (or the last
+  // replica's error). Never blocks past the deadline.
+  virtual absl::StatusOr<v1::PlanResponse> Plan(const v1::PlanRequest& request,
+                                                std::chrono::steady_clock::time_point deadline) = 0;
+
+  // The replica that answered the last successful Plan() ("" before any).
+  virtual std::string last_server() const = 0;
+};
+
+}  // namespace mirage::bridge
+
+#endif  // MIRAGE_BRIDGE_PLANNER_LINK_H_
