@@ -2,6 +2,7 @@
 
 add_library(mirage_proto STATIC mirage/config/v1/pipeline.proto mirage/config/v1/navigation.proto
             mirage/config/v1/planner.proto mirage/config/v1/server.proto
+            mirage/config/v1/bridge.proto
             mirage/model/v1/model.proto mirage/v1/planner_service.proto
             mirage/v1/admin_service.proto)
 add_library(mirage::proto ALIAS mirage_proto)

@@ -199,14 +199,20 @@ absl::StatusOr<planning::PlannerConfig> LoadPlannerConfig(const std::string& pat
   return ParsePlannerConfig(*text, path, defaults);
 }
 
-absl::StatusOr<navigation::NavigatorConfig> ParseNavigationConfig(
-    absl::string_view text, absl::string_view name, const navigation::NavigatorConfig& defaults) {
-  pb::NavigationConfig config;
-  if (absl::Status s = ParseConfigText(text, name, &config); !s.ok()) return s;
+absl::StatusOr<navigation::NavigatorConfig> ApplyNavigationConfig(
+    const pb::NavigationConfig& config, absl::string_view name,
+    const navigation::NavigatorConfig& defaults) {
   navigation::NavigatorConfig c = defaults;
   ApplyNavigation(config, &c);
   if (absl::Status s = c.Validate(); !s.ok()) return ConfigError(name, s.message());
   return c;
+}
+
+absl::StatusOr<navigation::NavigatorConfig> ParseNavigationConfig(
+    absl::string_view text, absl::string_view name, const navigation::NavigatorConfig& defaults) {
+  pb::NavigationConfig config;
+  if (absl::Status s = ParseConfigText(text, name, &config); !s.ok()) return s;
+  return ApplyNavigationConfig(config, name, defaults);
 }
 
 absl::StatusOr<navigation::NavigatorConfig> LoadNavigationConfig(

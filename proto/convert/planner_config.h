@@ -34,6 +34,11 @@ absl::StatusOr<planning::PlannerConfig> LoadPlannerConfig(const std::string& pat
 absl::StatusOr<navigation::NavigatorConfig> ParseNavigationConfig(
     absl::string_view text, absl::string_view name, const navigation::NavigatorConfig& defaults);
 
+// The same for a parsed message (e.g. the navigation section of a bridge config).
+absl::StatusOr<navigation::NavigatorConfig> ApplyNavigationConfig(
+    const config::v1::NavigationConfig& config, absl::string_view name,
+    const navigation::NavigatorConfig& defaults);
+
 // Reads and parses a navigation config file; an empty path gives the validated defaults.
 absl::StatusOr<navigation::NavigatorConfig> LoadNavigationConfig(
     const std::string& path, const navigation::NavigatorConfig& defaults);

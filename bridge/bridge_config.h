@@ -1,0 +1,54 @@
+#ifndef MIRAGE_BRIDGE_BRIDGE_CONFIG_H_
+#define MIRAGE_BRIDGE_BRIDGE_CONFIG_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "bridge/control_loop.h"
+#include "bridge/planner_link.h"
+#include "core/geometry/pose.h"
+
+namespace mirage::bridge {
+
+// Everything `mirage-bridge` is configured with (mirage.config.v1.BridgeConfig), defaults
+// filled in; config/bridge.textproto lists every field with its default.
+struct BridgeSettings {
+  ControlLoopConfig loop;
+  PlannerLinkOptions link;  // servers default to {"127.0.0.1:50051"}
+
+  struct Sim {
+    std::string world;  // empty: the shared world_001.txt
+    std::string walls;  // empty: WORLD's folder/../containment_walls.txt
+    bool real_time = false;
+    uint64_t seed = 1;
+  } sim;
+
+  struct Ros {
+    std::string scan_topic = "scan";
+    std::string odom_topic = "odom";
+    std::string goal_topic = "move_base_simple/goal";
+    std::string cmd_vel_topic = "cmd_vel";
+    std::string goal_reached_topic = "goal_reached";
+    std::string odom_frame = "odom";
+    geometry::Pose2 laser_mount;
+  } ros;
+
+  std::string log_level = "info";
+  bool log_json = false;
+
+  BridgeSettings();
+  // InvalidArgument naming the field.
+  absl::Status Validate() const;
+};
+
+// Parses text-proto (mirage.config.v1.BridgeConfig) over the defaults. Unknown fields, syntax
+// errors and invalid values are InvalidArgument naming 'name' and the line or field.
+absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::string_view name);
+
+// Reads and parses a bridge config file; an empty path gives the defaults.
+absl::StatusOr<BridgeSettings> LoadBridgeConfig(const std::string& path);
+
+}  // namespace mirage::bridge
+
+#endif  // MIRAGE_BRIDGE_BRIDGE_CONFIG_H_
