@@ -136,6 +136,9 @@ add_test(NAME python_client
                  $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models)
 set_tests_properties(python_client PROPERTIES TIMEOUT 120)
 
+# The robot bridge.
+mirage_test(bridge_config_test bridge/bridge_config_test.cc DEPS mirage::bridge_core)
+
 # Style: every C++ source is clang-formatted (.clang-format).
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
