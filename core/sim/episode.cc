@@ -1,12 +1,11 @@
 #include "core/sim/episode.h"
 
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/common/atomic_file.h"
-#include "core/common/rng.h"
-#include "core/sim/lidar_simulator.h"
 
 namespace mirage::sim {
 
@@ -23,56 +22,73 @@ absl::Status EpisodeConfig::Validate() const {
   return absl::OkStatus();
 }
 
-EpisodeResult RunEpisode(const BarnWorld& world, const EpisodeConfig& config,
-                         const Controller& controller) {
-  EpisodeResult result;
-  common::Rng rng(config.seed);
-  const LidarSimulator lidar(config.lidar, config.lidar_noise_std);
-  robot::Unicycle robot(config.limits, world.start);
-  const double dt = config.control_period / config.substeps;
-  double t = 0.0;
-  double timer_start = -1.0;  // not started
-  Observation obs;
-  obs.goal = world.goal;
-  result.trajectory.push_back({0.0, world.start.x, world.start.y, world.start.yaw});
-  auto on_timer = [&] { return timer_start < 0.0 ? 0.0 : t - timer_start; };
-  while (true) {
-    obs.t = t;
-    obs.pose = robot.pose();
-    obs.velocity = robot.velocity();
-    lidar.Scan(robot.pose(), world.obstacles, rng, &obs.ranges);
-    const robot::Twist command = controller(obs);
-    ++result.steps;
-    for (int k = 0; k < config.substeps; ++k) {
-      robot.Step(command, dt);
-      t += dt;
-      const geometry::Pose2& p = robot.pose();
-      result.trajectory.push_back({t, p.x, p.y, p.yaw});
-      if (timer_start < 0.0 &&
-          (p.Position() - world.start.Position()).Norm() >= config.timer_start_distance) {
-        timer_start = t;
-      }
-      if (Collides(config.collision_box, p, world.obstacles)) {
-        result.collision = true;
-        result.time = on_timer();
-        return result;
-      }
-      if ((p.Position() - world.goal).Norm() <= world.goal_tolerance) {
-        result.success = true;
-        result.time = on_timer();
-        result.score = BarnScore(true, result.time, world.optimal_time_official, 2.0);
-        result.score_4_8 = BarnScore(true, result.time, world.optimal_time_official, 4.0);
-        return result;
-      }
+Episode::Episode(BarnWorld world, const EpisodeConfig& config)
+    : world_(std::move(world)),
+      config_(config),
+      rng_(config.seed),
+      lidar_(config.lidar, config.lidar_noise_std),
+      robot_(config.limits, world_.start),
+      dt_(config.control_period / config.substeps) {
+  observation_.goal = world_.goal;
+  result_.trajectory.push_back({0.0, world_.start.x, world_.start.y, world_.start.yaw});
+}
+
+const Observation& Episode::Observe() {
+  if (!observed_) {
+    observation_.t = t_;
+    observation_.pose = robot_.pose();
+    observation_.velocity = robot_.velocity();
+    lidar_.Scan(robot_.pose(), world_.obstacles, rng_, &observation_.ranges);
+    observed_ = true;
+  }
+  return observation_;
+}
+
+void Episode::Finish(bool success, bool collision, bool timeout) {
+  done_ = true;
+  result_.success = success;
+  result_.collision = collision;
+  result_.timeout = timeout;
+  result_.time = OnTimer();
+  if (success) {
+    result_.score = BarnScore(true, result_.time, world_.optimal_time_official, 2.0);
+    result_.score_4_8 = BarnScore(true, result_.time, world_.optimal_time_official, 4.0);
+  }
+}
+
+void Episode::Step(const robot::Twist& command) {
+  if (done_) return;
+  Observe();  // this step's scan is drawn whether or not the caller looked at it
+  observed_ = false;
+  ++result_.steps;
+  for (int k = 0; k < config_.substeps; ++k) {
+    robot_.Step(command, dt_);
+    t_ += dt_;
+    const geometry::Pose2& p = robot_.pose();
+    result_.trajectory.push_back({t_, p.x, p.y, p.yaw});
+    if (timer_start_ < 0.0 &&
+        (p.Position() - world_.start.Position()).Norm() >= config_.timer_start_distance) {
+      timer_start_ = t_;
     }
-    // The limit runs on the BARN timer; a robot that never starts moving times out on the
-    // run's own clock.
-    if ((timer_start < 0.0 ? t : on_timer()) >= world.time_limit) {
-      result.timeout = true;
-      result.time = on_timer();
-      return result;
+    if (Collides(config_.collision_box, p, world_.obstacles)) {
+      Finish(false, true, false);
+      return;
+    }
+    if ((p.Position() - world_.goal).Norm() <= world_.goal_tolerance) {
+      Finish(true, false, false);
+      return;
     }
   }
+  // The limit runs on the BARN timer; a robot that never starts moving times out on the
+  // run's own clock.
+  if ((timer_start_ < 0.0 ? t_ : OnTimer()) >= world_.time_limit) Finish(false, false, true);
+}
+
+EpisodeResult RunEpisode(const BarnWorld& world, const EpisodeConfig& config,
+                         const Controller& controller) {
+  Episode episode(world, config);
+  while (!episode.done()) episode.Step(controller(episode.Observe()));
+  return episode.result();
 }
 
 absl::Status WriteTrajectoryCsv(const std::string& path,

@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "core/common/rng.h"
 #include "core/geometry/footprint.h"
 #include "core/geometry/lidar_spec.h"
 #include "core/robot/unicycle.h"
 #include "core/sim/barn_metric.h"
 #include "core/sim/barn_world.h"
+#include "core/sim/lidar_simulator.h"
 
 namespace mirage::sim {
 
@@ -65,7 +67,54 @@ struct EpisodeResult {
   std::vector<TrajectoryPoint> trajectory;  // every sub-step
 };
 
-// Runs 'controller' from the world's start to its goal.
+// One run, a control period at a time: the steppable form of RunEpisode. Each step the robot
+// is observed (Observe) and then driven for one control_period with a command (Step); the
+// sub-steps, collision checks and BARN timer are RunEpisode's, and so is the order of the
+// random draws (one noisy scan per step), so a loop of Observe/Step gives RunEpisode's result
+// bit for bit. Not thread-safe.
+class Episode {
+ public:
+  // The robot at the world's start, at rest, t = 0. 'config' is used as given (see Validate).
+  Episode(BarnWorld world, const EpisodeConfig& config);
+
+  // What the robot senses now (t, scan, pose, velocity, goal). The scan is drawn once per
+  // step, on the first call (or by Step if Observe was not called), so calling it again
+  // before the next Step returns the same observation.
+  const Observation& Observe();
+  // Follows 'command' for one control_period (within the limits, in sub-steps, each checked
+  // for contact and the goal) and ends the run on success, collision or timeout. Does nothing
+  // once done().
+  void Step(const robot::Twist& command);
+
+  bool done() const { return done_; }
+  // The outcome once done(); before that the steps and trajectory so far (every sub-step).
+  const EpisodeResult& result() const { return result_; }
+  double t() const { return t_; }  // seconds since the run started
+  const geometry::Pose2& pose() const { return robot_.pose(); }
+  const robot::Twist& velocity() const { return robot_.velocity(); }
+  const BarnWorld& world() const { return world_; }
+  const EpisodeConfig& config() const { return config_; }
+
+ private:
+  double OnTimer() const { return timer_start_ < 0.0 ? 0.0 : t_ - timer_start_; }
+  void Finish(bool success, bool collision, bool timeout);
+
+  BarnWorld world_;
+  EpisodeConfig config_;
+  common::Rng rng_;
+  LidarSimulator lidar_;
+  robot::Unicycle robot_;
+  double dt_;                  // sub-step, seconds
+  double t_ = 0.0;             // the sum of the sub-steps so far
+  double timer_start_ = -1.0;  // t at which the BARN timer started; < 0: not started
+  bool observed_ = false;      // 'observation_' is of the current step
+  bool done_ = false;
+  Observation observation_;
+  EpisodeResult result_;
+};
+
+// Runs 'controller' from the world's start to its goal (an Episode observed and stepped until
+// it is done).
 EpisodeResult RunEpisode(const BarnWorld& world, const EpisodeConfig& config,
                          const Controller& controller);
 

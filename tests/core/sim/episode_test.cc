@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/atomic_file.h"
@@ -97,6 +98,93 @@ TEST(EpisodeTest, TheControllerSeesTheScanAndTheGoal) {
   BarnWorld w = OpenWorld({{{0.0, 5.0}, 0.3}});
   RunEpisode(w, EpisodeConfig{}, check);
   EXPECT_GT(seen, 10);
+}
+
+// Steers away from the nearer side and slows for what is ahead, so the command depends on
+// every noisy range (and so on the order of the random draws).
+robot::Twist Reactive(const Observation& o) {
+  float left = 0.0f, right = 0.0f, ahead = 1e9f;
+  const size_t n = o.ranges.size();
+  for (size_t i = 0; i < n; ++i) {
+    const float r = std::isfinite(o.ranges[i]) ? std::min(o.ranges[i], 5.0f) : 5.0f;
+    (i < n / 2 ? right : left) += 1.0f / r;
+    if (i > n * 2 / 5 && i < n * 3 / 5) ahead = std::min(ahead, r);
+  }
+  const double to_goal =
+      std::atan2(o.goal.y - o.pose.y, o.goal.x - o.pose.x) - o.pose.yaw + 0.1 * std::sin(o.t);
+  return {std::min(1.5, 0.6 * static_cast<double>(ahead)),
+          1.5 * std::atan2(std::sin(to_goal), std::cos(to_goal)) +
+              0.02 * static_cast<double>(right - left)};
+}
+
+void ExpectSameResult(const EpisodeResult& a, const EpisodeResult& b) {
+  EXPECT_EQ(a.success, b.success);
+  EXPECT_EQ(a.collision, b.collision);
+  EXPECT_EQ(a.timeout, b.timeout);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.score, b.score);
+  EXPECT_EQ(a.score_4_8, b.score_4_8);
+  EXPECT_EQ(a.steps, b.steps);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (size_t k = 0; k < a.trajectory.size(); ++k) {
+    EXPECT_EQ(a.trajectory[k].t, b.trajectory[k].t) << k;
+    EXPECT_EQ(a.trajectory[k].x, b.trajectory[k].x) << k;
+    EXPECT_EQ(a.trajectory[k].y, b.trajectory[k].y) << k;
+    EXPECT_EQ(a.trajectory[k].yaw, b.trajectory[k].yaw) << k;
+  }
+}
+
+TEST(EpisodeTest, ObserveAndStepGiveRunEpisodesResultBitForBit) {
+  BarnWorld w = OpenWorld({{{0.3, 3.0}, 0.3}, {{-0.6, 5.0}, 0.3}, {{0.5, 7.0}, 0.2}});
+  EpisodeConfig config;
+  config.lidar_noise_std = 0.05;  // noise large enough to change the commands
+  std::vector<double> finals;
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    config.seed = seed;
+    const EpisodeResult direct = RunEpisode(w, config, Reactive);
+    Episode episode(w, config);
+    while (!episode.done()) {
+      const Observation first = episode.Observe();
+      const Observation& again = episode.Observe();  // the same step: no new draw
+      EXPECT_EQ(first.ranges, again.ranges);
+      EXPECT_EQ(first.t, episode.t());
+      episode.Step(Reactive(again));
+    }
+    ExpectSameResult(direct, episode.result());
+    EXPECT_GT(direct.steps, 20);
+    finals.push_back(direct.trajectory.back().x);
+  }
+  // The noise reaches the commands: another seed is another run.
+  EXPECT_NE(finals[0], finals[1]);
+  EXPECT_NE(finals[1], finals[2]);
+}
+
+TEST(EpisodeTest, AStepWithoutObservingStillDrawsItsScan) {
+  EpisodeConfig config;
+  config.lidar_noise_std = 0.05;
+  const BarnWorld w = OpenWorld({{{0.0, 4.0}, 0.3}});
+  Episode watched(w, config), blind(w, config);
+  for (int k = 0; k < 5; ++k) {
+    watched.Observe();
+    watched.Step({0.5, 0.1});
+    blind.Step({0.5, 0.1});
+  }
+  EXPECT_EQ(watched.Observe().ranges, blind.Observe().ranges);
+  EXPECT_EQ(watched.Observe().pose.x, blind.Observe().pose.x);
+}
+
+TEST(EpisodeTest, StepDoesNothingOnceDone) {
+  BarnWorld w = OpenWorld();
+  w.time_limit = 0.2;
+  Episode episode(w, EpisodeConfig{});
+  while (!episode.done()) episode.Step({0.0, 0.0});
+  EXPECT_TRUE(episode.result().timeout);
+  const int steps = episode.result().steps;
+  const double t = episode.t();
+  episode.Step({1.0, 0.0});
+  EXPECT_EQ(episode.result().steps, steps);
+  EXPECT_EQ(episode.t(), t);
+  EXPECT_EQ(episode.pose().y, 0.0);
 }
 
 TEST(EpisodeTest, TrajectoryCsvHasTheExchangeFormat) {
