@@ -29,6 +29,7 @@ mirage_library(commands
     commands/collect_command.cc
     commands/common_options.cc
     commands/eval_command.cc
+    commands/eval_report.cc
     commands/hallucinate_command.cc
     commands/hallucinate_online.cc
     commands/inspect_command.cc
