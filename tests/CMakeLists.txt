@@ -60,6 +60,7 @@ mirage_test(progress_monitor_test core/navigation/progress_monitor_test.cc
 mirage_test(navigator_test core/navigation/navigator_test.cc DEPS mirage::navigation mirage::sim)
 mirage_test(planner_test core/planning/planner_test.cc DEPS mirage::planner_api)
 mirage_test(dwa_planner_test core/planning/dwa_planner_test.cc DEPS mirage::dwa mirage::sim)
+mirage_test(dwa_closed_loop_test core/planning/dwa_closed_loop_test.cc DEPS mirage::dwa mirage::sim)
 mirage_test(scan_resampler_test core/planning/scan_resampler_test.cc DEPS mirage::planning)
 mirage_test(path_smoother_test core/planning/path_smoother_test.cc DEPS mirage::planning)
 mirage_test(safety_check_test core/planning/safety_check_test.cc DEPS mirage::planning)
