@@ -55,6 +55,8 @@ mirage_test(lidar_simulator_test core/sim/lidar_simulator_test.cc DEPS mirage::s
 mirage_test(episode_test core/sim/episode_test.cc DEPS mirage::sim)
 mirage_test(occupancy_grid_test core/navigation/occupancy_grid_test.cc DEPS mirage::navigation)
 mirage_test(grid_planner_test core/navigation/grid_planner_test.cc DEPS mirage::navigation)
+mirage_test(grid_planner_clearance_test core/navigation/grid_planner_clearance_test.cc
+            DEPS mirage::navigation)
 mirage_test(progress_monitor_test core/navigation/progress_monitor_test.cc
             DEPS mirage::navigation)
 mirage_test(navigator_test core/navigation/navigator_test.cc DEPS mirage::navigation mirage::sim)

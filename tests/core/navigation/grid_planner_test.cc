@@ -5,166 +5,26 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
-#include "core/common/rng.h"
 #include "core/geometry/shapes.h"
+#include "tests/core/navigation/grid_planner_checks.h"
 
 namespace mirage::navigation {
 namespace {
 
 using geometry::Circle;
 using geometry::Vec2;
+using testing::ExpectWellFormed;
 using ::testing::HasSubstr;
-
-constexpr double kCylinderRadius = 0.075;  // BARN
-constexpr double kSpacing = 0.15;          // BARN cell
-
-// Marks occupied every cell that contains a point of the circle's boundary: what a robot that
-// had seen the cylinder from all sides would hold (the most cells a cylinder can occupy).
-void MarkCircle(OccupancyGrid* grid, const Circle& c) {
-  for (int k = 0; k < 720; ++k) {
-    const double a = 2.0 * M_PI * k / 720.0;
-    int ix, iy;
-    if (grid->CellOf(c.centre + Vec2{std::cos(a), std::sin(a)} * c.radius, &ix, &iy)) {
-      grid->SetLogOdds(ix, iy, 3.0);
-    }
-  }
-}
-
-void MarkCircles(OccupancyGrid* grid, const std::vector<Circle>& circles) {
-  for (const Circle& c : circles) MarkCircle(grid, c);
-}
-
-// The lethal rule of grid_planner.h, by brute force over the occupied cells.
-class LethalOracle {
- public:
-  LethalOracle(const OccupancyGrid& grid, double robot_radius)
-      : grid_(grid), lethal_(static_cast<size_t>(grid.size()) * grid.size(), 0) {
-    const int n = grid.size();
-    const double limit = robot_radius - 0.5 * grid.resolution();
-    const int reach = static_cast<int>(std::ceil(limit / grid.resolution())) + 1;
-    for (int iy = 0; iy < n; ++iy) {
-      for (int ix = 0; ix < n; ++ix) {
-        if (!grid.Occupied(ix, iy)) continue;
-        const Vec2 o = grid.CellCentre(ix, iy);
-        for (int y = std::max(0, iy - reach); y <= std::min(n - 1, iy + reach); ++y) {
-          for (int x = std::max(0, ix - reach); x <= std::min(n - 1, ix + reach); ++x) {
-            if ((grid.CellCentre(x, y) - o).Norm() < limit - 1e-9 || (x == ix && y == iy)) {
-              lethal_[y * n + x] = 1;
-            }
-          }
-        }
-      }
-    }
-  }
-  bool CellLethal(int ix, int iy) const { return lethal_[iy * grid_.size() + ix] != 0; }
-  // False outside the window.
-  bool PointLethal(Vec2 p) const {
-    int ix, iy;
-    return grid_.CellOf(p, &ix, &iy) && CellLethal(ix, iy);
-  }
-  // Every point of the polyline, sampled every 5 mm, from index 'first' on.
-  bool PathTouchesLethal(const std::vector<Vec2>& path, size_t first, Vec2* where) const {
-    for (size_t i = first; i < path.size(); ++i) {
-      if (PointLethal(path[i])) {
-        *where = path[i];
-        return true;
-      }
-      if (i + 1 == path.size()) break;
-      const Vec2 d = path[i + 1] - path[i];
-      const int m = static_cast<int>(std::ceil(d.Norm() / 0.005));
-      for (int k = 1; k < m; ++k) {
-        const Vec2 p = path[i] + d * (static_cast<double>(k) / m);
-        if (PointLethal(p)) {
-          *where = p;
-          return true;
-        }
-      }
-    }
-    return false;
-  }
-  // 4-connected reachability over non-lethal cells (what 8-connected moves that never cut a
-  // lethal corner can reach).
-  bool Reachable(Vec2 from, Vec2 to) const {
-    const int n = grid_.size();
-    int sx, sy, tx, ty;
-    if (!grid_.CellOf(from, &sx, &sy) || !grid_.CellOf(to, &tx, &ty)) return false;
-    if (CellLethal(sx, sy) || CellLethal(tx, ty)) return false;
-    std::vector<uint8_t> lethal(static_cast<size_t>(n) * n), seen(lethal.size());
-    for (int iy = 0; iy < n; ++iy) {
-      for (int ix = 0; ix < n; ++ix) lethal[iy * n + ix] = CellLethal(ix, iy) ? 1 : 0;
-    }
-    std::deque<int> queue = {sy * n + sx};
-    seen[sy * n + sx] = 1;
-    while (!queue.empty()) {
-      const int c = queue.front();
-      queue.pop_front();
-      if (c == ty * n + tx) return true;
-      const int x = c % n, y = c / n;
-      const int nbr[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
-      for (const auto& q : nbr) {
-        if (q[0] < 0 || q[1] < 0 || q[0] >= n || q[1] >= n) continue;
-        const int k = q[1] * n + q[0];
-        if (lethal[k] || seen[k]) continue;
-        seen[k] = 1;
-        queue.push_back(k);
-      }
-    }
-    return false;
-  }
-
- private:
-  const OccupancyGrid& grid_;
-  std::vector<uint8_t> lethal_;
-};
-
-double PathLength(const std::vector<Vec2>& path) {
-  double length = 0.0;
-  for (size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).Norm();
-  return length;
-}
-
-// Checks the shape every plan must have: from 'start' to 'goal', no step over path_spacing.
-void ExpectWellFormed(const std::vector<Vec2>& path, Vec2 start, Vec2 goal, double spacing) {
-  ASSERT_GE(path.size(), 2u);
-  EXPECT_NEAR(path.front().x, start.x, 1e-9);
-  EXPECT_NEAR(path.front().y, start.y, 1e-9);
-  EXPECT_NEAR(path.back().x, goal.x, 1e-9);
-  EXPECT_NEAR(path.back().y, goal.y, 1e-9);
-  for (size_t i = 1; i < path.size(); ++i) {
-    ASSERT_LE((path[i] - path[i - 1]).Norm(), spacing + 1e-9) << i;
-    ASSERT_GT((path[i] - path[i - 1]).Norm(), 0.0) << i;
-  }
-}
-
-// Smallest distance from the polyline's points to the circles' surfaces.
-double Clearance(const std::vector<Vec2>& path, const std::vector<Circle>& circles) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Vec2& p : path) {
-    for (const Circle& c : circles) best = std::min(best, (p - c.centre).Norm() - c.radius);
-  }
-  return best;
-}
-
-// The clearance the lethal rule guarantees (grid_planner.h): the smallest distance between the
-// squares of an occupied cell and a cell whose centre is at least robot_radius - resolution / 2
-// from it (0.141 m with the defaults).
-double GuaranteedClearance(double robot_radius, double resolution) {
-  const double limit = robot_radius - 0.5 * resolution;
-  double best = std::numeric_limits<double>::infinity();
-  for (int dx = 0; dx <= 20; ++dx) {
-    for (int dy = 0; dy <= 20; ++dy) {
-      if (std::sqrt(dx * dx + dy * dy) * resolution < limit) continue;
-      const double gx = std::max(0, dx - 1), gy = std::max(0, dy - 1);
-      best = std::min(best, resolution * std::sqrt(gx * gx + gy * gy));
-    }
-  }
-  return best;
-}
+using testing::kCylinderRadius;
+using testing::LethalOracle;
+using testing::MarkCircle;
+using testing::MarkCircles;
+using testing::PathLength;
 
 TEST(GridPlannerConfigTest, DefaultsAreValid) { EXPECT_TRUE(GridPlannerConfig{}.Validate().ok()); }
 
@@ -192,10 +52,6 @@ TEST(GridPlannerConfigTest, EachBadFieldIsNamed) {
   }
 }
 
-TEST(GridPlannerTest, GuaranteedClearanceOfTheDefaults) {
-  EXPECT_NEAR(GuaranteedClearance(0.22, 0.05), 0.05 * std::sqrt(8.0), 1e-12);
-}
-
 TEST(GridPlannerTest, StraightLineInAnEmptyGrid) {
   OccupancyGrid grid(GridConfig{});
   GridPlanner planner{GridPlannerConfig{}};
@@ -215,106 +71,6 @@ TEST(GridPlannerTest, StartAndGoalInTheSameCell) {
   absl::StatusOr<std::vector<Vec2>> path = planner.Plan(grid, {0.01, 0.01}, {0.02, 0.03});
   ASSERT_TRUE(path.ok()) << path.status();
   ExpectWellFormed(*path, {0.01, 0.01}, {0.02, 0.03}, 0.05);
-}
-
-TEST(GridPlannerTest, RandomFieldsNeverPutThePathOnLethalCellsAndFindEveryReachableGoal) {
-  GridConfig grid_config;
-  grid_config.size_cells = 160;  // 8 m
-  GridPlannerConfig config;
-  int found = 0, not_found = 0;
-  for (uint64_t seed = 1; seed <= 24; ++seed) {
-    common::Rng rng(seed);
-    OccupancyGrid grid(grid_config);
-    std::vector<Circle> circles;
-    const int count = static_cast<int>(rng.UniformInt(60, 260));
-    for (int k = 0; k < count; ++k) {
-      circles.push_back({{rng.Uniform(-3.8, 3.8), rng.Uniform(-3.8, 3.8)}, kCylinderRadius});
-    }
-    MarkCircles(&grid, circles);
-    const LethalOracle oracle(grid, config.robot_radius);
-    Vec2 start, goal;
-    do {
-      start = {rng.Uniform(-3.5, -2.0), rng.Uniform(-3.5, 3.5)};
-    } while (oracle.PointLethal(start));
-    do {
-      goal = {rng.Uniform(2.0, 3.5), rng.Uniform(-3.5, 3.5)};
-    } while (oracle.PointLethal(goal));
-    GridPlanner planner(config);
-    absl::StatusOr<std::vector<Vec2>> path = planner.Plan(grid, start, goal);
-    const bool reachable = oracle.Reachable(start, goal);
-    ASSERT_EQ(path.ok(), reachable) << "seed " << seed << " " << path.status();
-    if (!path.ok()) {
-      EXPECT_TRUE(absl::IsNotFound(path.status()));
-      ++not_found;
-      continue;
-    }
-    ++found;
-    ExpectWellFormed(*path, start, goal, config.path_spacing);
-    Vec2 where;
-    EXPECT_FALSE(oracle.PathTouchesLethal(*path, 0, &where))
-        << "seed " << seed << " at " << where.x << ", " << where.y;
-    EXPECT_GE(Clearance(*path, circles),
-              GuaranteedClearance(config.robot_radius, grid.resolution()) - 1e-9)
-        << seed;
-  }
-  EXPECT_GT(found, 12);
-  EXPECT_GT(not_found, 0);  // the field densities cover both outcomes
-}
-
-// A wall of touching BARN cylinders along y = 0 across the whole window with one gap of
-// 'gap_cells' BARN cells (free cylinder slots) centred near x = 0; the grid is offset from the
-// cylinders by (ox, oy) metres.
-std::vector<Circle> WallWithGap(int gap_cells, double ox, double oy) {
-  std::vector<Circle> circles;
-  for (int k = -40; k <= 40; ++k) {
-    if (k >= 0 && k < gap_cells) continue;
-    circles.push_back({{ox + kSpacing * k, oy}, kCylinderRadius});
-  }
-  return circles;
-}
-
-TEST(GridPlannerTest, ThreeCellBarnGapIsOpenAtEveryGridAlignment) {
-  GridConfig grid_config;
-  grid_config.size_cells = 160;
-  GridPlannerConfig config;  // robot_radius 0.22, resolution 0.05
-  for (double ox = 0.0; ox < 0.05; ox += 0.00625) {
-    for (double oy = 0.0; oy < 0.05; oy += 0.00625) {
-      OccupancyGrid grid(grid_config);
-      const std::vector<Circle> wall = WallWithGap(3, ox, oy);
-      MarkCircles(&grid, wall);
-      GridPlanner planner(config);
-      const double gap_x = ox + kSpacing;  // the middle free slot
-      const Vec2 start{gap_x + 1.0, oy - 2.0}, goal{gap_x - 1.2, oy + 2.5};
-      absl::StatusOr<std::vector<Vec2>> path = planner.Plan(grid, start, goal);
-      ASSERT_TRUE(path.ok()) << ox << " " << oy << " " << path.status();
-      ExpectWellFormed(*path, start, goal, config.path_spacing);
-      const LethalOracle oracle(grid, config.robot_radius);
-      Vec2 where;
-      EXPECT_FALSE(oracle.PathTouchesLethal(*path, 0, &where)) << where.x << ", " << where.y;
-      // Through the gap: where it crosses the wall's line it is within a cell of the middle.
-      for (size_t i = 1; i < path->size(); ++i) {
-        if (((*path)[i - 1].y - oy) * ((*path)[i].y - oy) <= 0.0) {
-          EXPECT_NEAR((*path)[i].x, gap_x, 0.05) << ox << " " << oy;
-        }
-      }
-      // Along the axes the guarantee is 3 cells (0.15 m); in the gap's middle it is more.
-      EXPECT_GE(Clearance(*path, wall), 0.15);
-    }
-  }
-}
-
-TEST(GridPlannerTest, TwoCellBarnGapIsClosed) {
-  GridConfig grid_config;
-  grid_config.size_cells = 160;
-  for (double ox = 0.0; ox < 0.05; ox += 0.0125) {
-    for (double oy = 0.0; oy < 0.05; oy += 0.0125) {
-      OccupancyGrid grid(grid_config);
-      MarkCircles(&grid, WallWithGap(2, ox, oy));
-      GridPlanner planner{GridPlannerConfig{}};
-      absl::StatusOr<std::vector<Vec2>> path = planner.Plan(grid, {ox, oy - 2.0}, {ox, oy + 2.0});
-      EXPECT_TRUE(absl::IsNotFound(path.status())) << ox << " " << oy << " " << path.status();
-    }
-  }
 }
 
 TEST(GridPlannerTest, KeepsToTheMiddleOfACorridor) {
