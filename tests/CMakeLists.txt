@@ -76,6 +76,7 @@ mirage_test(trajectory_replay_test core/eval/trajectory_replay_test.cc DEPS mira
 mirage_test(evaluation_test core/eval/evaluation_test.cc DEPS mirage::eval mirage::dwa)
 mirage_test(pipeline_config_test proto/pipeline_config_test.cc DEPS mirage::proto_convert)
 mirage_test(planner_config_test proto/planner_config_test.cc DEPS mirage::proto_convert)
+mirage_test(navigation_config_test proto/navigation_config_test.cc DEPS mirage::proto_convert)
 mirage_test(plan_request_test proto/plan_request_test.cc DEPS mirage::proto_convert)
 mirage_test(model_file_test proto/model_file_test.cc DEPS mirage::proto_convert)
 mirage_test(shipped_models_test models/shipped_models_test.cc DEPS mirage::proto_convert)
