@@ -7,3 +7,9 @@ mirage_library(bridge_core
     bridge_config.cc
     control_loop.cc
   DEPS mirage::navigation mirage::proto_convert mirage::logging mirage::service_client)
+
+# The simulated robot: the built-in 2-D simulator on a BARN world as a RobotBackend.
+mirage_library(bridge_sim
+  SOURCES
+    sim_robot.cc
+  DEPS mirage::sim mirage::planner_api absl::status absl::statusor absl::strings Threads::Threads)

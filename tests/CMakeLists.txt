@@ -142,6 +142,7 @@ set_tests_properties(python_client PROPERTIES TIMEOUT 120)
 
 # The robot bridge.
 mirage_test(bridge_config_test bridge/bridge_config_test.cc DEPS mirage::bridge_core)
+mirage_test(sim_robot_test bridge/sim_robot_test.cc DEPS mirage::bridge_sim mirage::dwa)
 
 # Style: every C++ source is clang-formatted (.clang-format).
 find_program(CLANG_FORMAT clang-format)
