@@ -216,11 +216,15 @@ TEST_F(ServerAdminTest, ShutdownEndsStreamsAtACycleBoundaryAndExitsPromptly) {
   // Health goes NOT_SERVING at once (or the server is already gone).
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_NE(Health(""), HealthCheckResponse::SERVING);
-  // The next cycle is still answered, then the stream ends with UNAVAILABLE so the robot can
-  // move to another replica.
-  ASSERT_TRUE(stream->Write(Request("hlsd-1.0")));
-  EXPECT_TRUE(stream->Read(&response));
-  EXPECT_FALSE(stream->Read(&response));
+  // The stream ends with UNAVAILABLE at a cycle boundary, so the robot can move to another
+  // replica: after answering the next message, or at once when the server finished writing the
+  // last answer only after the drain began (the client may read an answer before the server
+  // sees its write complete).
+  int answered = 0;
+  if (stream->Write(Request("hlsd-1.0"))) {
+    while (stream->Read(&response)) ++answered;
+  }
+  EXPECT_LE(answered, 1);
   const grpc::Status s = stream->Finish();
   EXPECT_EQ(s.error_code(), grpc::StatusCode::UNAVAILABLE) << s.error_message();
   EXPECT_EQ(server_.Stop(), 0);
