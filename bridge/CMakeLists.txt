@@ -8,6 +8,14 @@ mirage_library(bridge_core
     control_loop.cc
   DEPS mirage::navigation mirage::proto_convert mirage::logging mirage::service_client)
 
+# The link to the planning servers: round-robin over replicas, retry, backoff, PlanStream sessions.
+mirage_library(bridge_link
+  SOURCES
+    planner_link.cc
+    replica_set.cc
+    stream_session.cc
+  DEPS mirage::service_client mirage::grpc_api absl::status absl::statusor absl::strings)
+
 # The simulated robot: the built-in 2-D simulator on a BARN world as a RobotBackend.
 mirage_library(bridge_sim
   SOURCES

@@ -25,19 +25,19 @@ struct PlannerLinkOptions {
 // Counters of one replica since the link was made, for the bridge's log.
 struct ReplicaStats {
   std::string server;
-  int64_t attempts = 0;   // requests sent to it (unary calls, or messages on a stream)
-  int64_t answered = 0;   // of those, answered
-  int64_t failures = 0;   // times it was marked down: UNAVAILABLE, no answer in time, stream lost
-  int64_t failovers = 0;  // times the link then moved on to another replica
-  int64_t sessions = 0;   // PlanStream sessions opened on it (stream mode)
-  bool down = false;      // backing off now: skipped while another replica is up
+  int64_t attempts = 0;    // requests sent to it (unary calls, or messages on a stream)
+  int64_t answered = 0;    // of those, answered
+  int64_t failures = 0;    // times it was marked down: UNAVAILABLE, no answer in time, stream lost
+  int64_t failovers = 0;   // times the link then moved on to another replica
+  int64_t sessions = 0;    // PlanStream sessions opened on it (stream mode)
+  bool down = false;       // backing off now: skipped while another replica is up
   double backoff_s = 0.0;  // the current backoff; 0 once it answers again
 };
 
 struct PlannerLinkStats {
-  int64_t requests = 0;  // Plan() calls
-  int64_t retries = 0;   // attempts after a request's first one
-  int64_t failed = 0;    // Plan() calls that returned an error
+  int64_t requests = 0;                // Plan() calls
+  int64_t retries = 0;                 // attempts after a request's first one
+  int64_t failed = 0;                  // Plan() calls that returned an error
   std::vector<ReplicaStats> replicas;  // in the order of PlannerLinkOptions::servers
 };
 

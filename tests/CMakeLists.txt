@@ -142,6 +142,11 @@ set_tests_properties(python_client PROPERTIES TIMEOUT 120)
 
 # The robot bridge.
 mirage_test(bridge_config_test bridge/bridge_config_test.cc DEPS mirage::bridge_core)
+mirage_test(planner_link_test bridge/planner_link_test.cc
+            DEPS mirage::bridge_link mirage::proto_convert)
+target_compile_definitions(planner_link_test
+                           PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
+add_dependencies(planner_link_test mirage-server)
 mirage_test(sim_robot_test bridge/sim_robot_test.cc DEPS mirage::bridge_sim mirage::dwa)
 
 # Style: every C++ source is clang-formatted (.clang-format).
