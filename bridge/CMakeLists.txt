@@ -21,3 +21,12 @@ mirage_library(bridge_sim
   SOURCES
     sim_robot.cc
   DEPS mirage::sim mirage::planner_api absl::status absl::statusor absl::strings Threads::Threads)
+
+# mirage-bridge: the simulated robot always, ROS 1 when it was built.
+add_executable(mirage-bridge bridge_main.cc)
+target_link_libraries(mirage-bridge PRIVATE mirage::bridge_core mirage::bridge_link
+                                            mirage::bridge_sim mirage::render CLI11::CLI11)
+if(TARGET mirage_bridge_ros)
+  target_link_libraries(mirage-bridge PRIVATE mirage::bridge_ros)
+endif()
+mirage_set_warnings(mirage-bridge)

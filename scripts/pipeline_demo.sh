@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# The main job (until the planning service exists): install what is missing, build, and run the
-# learning pipeline at a small scale - collect both exploration data sets, hallucinate training
-# samples with both techniques, and draw pictures of the hallucinations.
-# Usage: scripts/quickstart.sh [seconds of exploration per data set, default 120]
+# The learning pipeline at a small scale: install what is missing, build, collect both
+# exploration data sets, hallucinate training samples with both techniques, and draw pictures
+# of the hallucinations.
+# Usage: scripts/pipeline_demo.sh [seconds of exploration per data set, default 120]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_SET="${1:-120}"
-OUT="out/quickstart"
+OUT="out/pipeline_demo"
 
 scripts/install_deps.sh
-cmake --preset release -DMIRAGE_BUILD_TESTS=OFF -DMIRAGE_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --preset release >/dev/null
 cmake --build --preset release --target mirage
 MIRAGE="build/release/client/mirage"
 

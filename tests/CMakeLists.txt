@@ -142,6 +142,17 @@ set_tests_properties(python_client PROPERTIES TIMEOUT 120)
 
 # The robot bridge.
 mirage_test(bridge_config_test bridge/bridge_config_test.cc DEPS mirage::bridge_core)
+mirage_test(bridge_end_to_end_test bridge/bridge_end_to_end_test.cc
+            DEPS mirage::bridge_core mirage::bridge_link mirage::bridge_sim mirage::eval
+                 mirage::planning mirage::proto_convert)
+target_compile_definitions(bridge_end_to_end_test
+                           PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
+add_dependencies(bridge_end_to_end_test mirage-server)
+add_test(NAME bridge_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge_cli_test.sh $<TARGET_FILE:mirage-bridge>
+                 $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models
+                 ${PROJECT_SOURCE_DIR}/../shared)
+set_tests_properties(bridge_cli PROPERTIES TIMEOUT 300)
 mirage_test(planner_link_test bridge/planner_link_test.cc
             DEPS mirage::bridge_link mirage::proto_convert)
 target_compile_definitions(planner_link_test

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -27,8 +28,8 @@ class ServerProcess {
     if (out_ != nullptr) std::fclose(out_);
   }
 
-  // Starts 'binary' with '--address 127.0.0.1:0' and 'args'; false if it exits or prints no
-  // port. 'first_line' receives what it printed first.
+  // Starts 'binary' with 'args' and '--address 127.0.0.1:0' unless 'args' name an address;
+  // false if it exits or prints no port. 'first_line' receives what it printed first.
   bool Start(const std::string& binary, const std::vector<std::string>& args,
              std::string* first_line) {
     int fds[2];
@@ -38,7 +39,10 @@ class ServerProcess {
       dup2(fds[1], STDOUT_FILENO);
       close(fds[0]);
       close(fds[1]);
-      std::vector<std::string> argv_s = {binary, "--address", "127.0.0.1:0"};
+      std::vector<std::string> argv_s = {binary};
+      if (std::find(args.begin(), args.end(), "--address") == args.end()) {
+        argv_s.insert(argv_s.end(), {"--address", "127.0.0.1:0"});
+      }
       argv_s.insert(argv_s.end(), args.begin(), args.end());
       std::vector<char*> argv;
       for (std::string& a : argv_s) argv.push_back(a.data());

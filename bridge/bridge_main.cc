@@ -1,0 +1,232 @@
+// `mirage-bridge`: drives a robot (the built-in simulator by default, or ROS 1 topics) with
+// commands from one or more planning servers.
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "bridge/bridge_config.h"
+#include "bridge/control_loop.h"
+#include "bridge/planner_link.h"
+#include "bridge/sim_robot.h"
+#include "client/render/world_map.h"
+#include "core/common/version.h"
+#include "core/sim/episode.h"
+#include "server/logging.h"
+#ifdef MIRAGE_HAVE_ROS
+#include "bridge/ros/ros_robot.h"
+#endif
+
+namespace {
+
+namespace bridge = mirage::bridge;
+namespace logging = mirage::server::logging;
+
+struct Flags {
+  std::string config_path;
+  std::string robot = "sim";
+  std::string world;
+  std::string policy;
+  std::vector<std::string> servers;
+  bool stream = false;
+  bool real_time = false;
+  std::string trajectory_out;
+  std::string picture_out;
+  std::string log_level;
+};
+
+// The shared BARN worlds folder: $MIRAGE_SHARED_DIR/barn/worlds, else ../shared/barn/worlds.
+std::string SharedWorlds() {
+  if (const char* env = std::getenv("MIRAGE_SHARED_DIR"); env != nullptr && *env != '\0') {
+    return std::string(env) + "/barn/worlds";
+  }
+  return "../shared/barn/worlds";
+}
+
+// A world given as a number (world_NNN.txt of the shared worlds) or as a path.
+std::string WorldPath(const std::string& world) {
+  if (!world.empty() && world.find_first_not_of("0123456789") == std::string::npos) {
+    return absl::StrFormat("%s/world_%03d.txt", SharedWorlds(), std::stoi(world));
+  }
+  return world.empty() ? SharedWorlds() + "/world_001.txt" : world;
+}
+
+std::atomic<bool> g_stop{false};
+
+int RunSim(const bridge::BridgeSettings& s, const Flags& flags, bridge::PlannerLink* link) {
+  const std::string world = WorldPath(s.sim.world);
+  const std::string walls =
+      s.sim.walls.empty()
+          ? (std::filesystem::path(world).parent_path() / ".." / "containment_walls.txt").string()
+          : s.sim.walls;
+  bridge::SimRobotOptions options;
+  options.episode.seed = s.sim.seed;
+  options.episode.control_period = s.loop.period();
+  options.real_time = s.sim.real_time;
+  absl::StatusOr<std::unique_ptr<bridge::SimRobot>> robot =
+      bridge::SimRobot::FromWorldFile(world, walls, options);
+  if (!robot.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(robot.status().message()).c_str());
+    return 2;
+  }
+  bridge::ControlLoop loop(s.loop, robot->get(), link);
+  logging::Info("driving the simulated robot",
+                {{"world", world}, {"policy", s.loop.policy}, {"real_time", s.sim.real_time}});
+  if (absl::Status st = loop.Run(g_stop); !st.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(st.message()).c_str());
+    return 1;
+  }
+  const mirage::sim::EpisodeResult& r = (*robot)->result();
+  const bridge::LoopStats& stats = loop.stats();
+  const char* outcome = r.success ? "reached the goal" : r.collision ? "collided" : "timed out";
+  std::printf("%s: %s in %.2f s (BARN time), score %.4f (4-8 clip: %.4f)\n",
+              std::filesystem::path(world).filename().c_str(), outcome, r.time, r.score,
+              r.score_4_8);
+  std::printf("  policy %s via %s; %lld cycles, %lld driving, %lld stopped (%lld stops%s%s)\n",
+              s.loop.policy.c_str(), absl::StrJoin(s.link.servers, ", ").c_str(),
+              static_cast<long long>(stats.cycles), static_cast<long long>(stats.driving),
+              static_cast<long long>(stats.stopped), static_cast<long long>(stats.stop_events),
+              stats.first_stop_reason.empty() ? "" : "; first: ", stats.first_stop_reason.c_str());
+  if (!flags.trajectory_out.empty()) {
+    if (absl::Status st = mirage::sim::WriteTrajectoryCsv(flags.trajectory_out, r.trajectory);
+        !st.ok()) {
+      std::fprintf(stderr, "mirage-bridge: %s\n", std::string(st.message()).c_str());
+      return 1;
+    }
+    std::printf("  trajectory: %s\n", flags.trajectory_out.c_str());
+  }
+  if (!flags.picture_out.empty()) {
+    mirage::render::WorldMapOptions pic;
+    pic.title = absl::StrFormat("%s, %s through mirage-server",
+                                std::filesystem::path(world).filename().string(), s.loop.policy);
+    if (absl::Status st = mirage::render::RenderWorldMap(flags.picture_out, (*robot)->world(),
+                                                         {{"bridge", &r}}, pic);
+        !st.ok()) {
+      std::fprintf(stderr, "mirage-bridge: %s\n", std::string(st.message()).c_str());
+      return 1;
+    }
+    std::printf("  picture: %s\n", flags.picture_out.c_str());
+  }
+  return r.success ? 0 : 3;
+}
+
+#ifdef MIRAGE_HAVE_ROS
+int RunRos(const bridge::BridgeSettings& s, bridge::PlannerLink* link) {
+  bridge::RosRobotOptions options;
+  options.scan_topic = s.ros.scan_topic;
+  options.odom_topic = s.ros.odom_topic;
+  options.goal_topic = s.ros.goal_topic;
+  options.cmd_vel_topic = s.ros.cmd_vel_topic;
+  options.goal_reached_topic = s.ros.goal_reached_topic;
+  options.odom_frame = s.ros.odom_frame;
+  options.laser_mount = s.ros.laser_mount;
+  absl::StatusOr<std::unique_ptr<bridge::RosRobot>> robot =
+      bridge::RosRobot::Create(options, "mirage_bridge");
+  if (!robot.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(robot.status().message()).c_str());
+    return 2;
+  }
+  bridge::ControlLoop loop(s.loop, robot->get(), link);
+  logging::Info("driving the ROS robot", {{"policy", s.loop.policy}});
+  if (absl::Status st = loop.Run(g_stop); !st.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(st.message()).c_str());
+    return 1;
+  }
+  return 0;
+}
+#endif
+
+int Run(const Flags& flags) {
+  absl::StatusOr<bridge::BridgeSettings> s = bridge::LoadBridgeConfig(flags.config_path);
+  if (!s.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(s.status().message()).c_str());
+    return 2;
+  }
+  if (!flags.world.empty()) s->sim.world = flags.world;
+  if (!flags.policy.empty()) s->loop.policy = flags.policy;
+  if (!flags.servers.empty()) s->link.servers = flags.servers;
+  if (flags.stream) s->link.stream = true;
+  if (flags.real_time) s->sim.real_time = true;
+  if (!flags.log_level.empty()) s->log_level = flags.log_level;
+  if (absl::Status v = s->Validate(); !v.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(v.message()).c_str());
+    return 2;
+  }
+  if (absl::Status l = logging::Setup(
+          s->log_level, s->log_json ? logging::Format::kJson : logging::Format::kText);
+      !l.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(l.message()).c_str());
+    return 2;
+  }
+  absl::StatusOr<std::unique_ptr<bridge::PlannerLink>> link = bridge::PlannerLink::Create(s->link);
+  if (!link.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(link.status().message()).c_str());
+    return 2;
+  }
+  if (flags.robot == "sim") return RunSim(*s, flags, link->get());
+#ifdef MIRAGE_HAVE_ROS
+  if (flags.robot == "ros") return RunRos(*s, link->get());
+#endif
+  std::fprintf(stderr, "mirage-bridge: robot '%s' is not built in (sim%s)\n", flags.robot.c_str(),
+#ifdef MIRAGE_HAVE_ROS
+               ", ros"
+#else
+               ""
+#endif
+  );
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "mirage-bridge - drives a robot with commands from Mirage planning servers.\n"
+      "Every control cycle: the robot's latest scan, odometry and goal -> rolling map, global\n"
+      "path, goal and progress checks -> a PlanRequest to one of the servers -> velocity and\n"
+      "acceleration limits -> the motors. Stops the robot (zero velocity) whenever the server\n"
+      "fails or is late, or a sensor goes quiet, and resumes when things recover.\n"
+      "With the simulated robot it prints the run's outcome and exits 0 on success, 3 otherwise."};
+  Flags flags;
+  app.add_option("--config", flags.config_path,
+                 "Bridge config (mirage.config.v1.BridgeConfig; see config/bridge.textproto)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--robot", flags.robot, "sim (the built-in simulator) or ros (ROS 1 topics)")
+      ->capture_default_str();
+  app.add_option("--world", flags.world,
+                 "Simulator: a BARN world number (the shared worlds) or a world file");
+  app.add_option("--policy,-p", flags.policy, "Server policy (default lfh-1.0)");
+  app.add_option("--server,-s", flags.servers,
+                 "host:port of a planning server; several (repeat, or comma-separated) for\n"
+                 "round-robin and failover (default 127.0.0.1:50051)")
+      ->delimiter(',');
+  app.add_flag("--stream", flags.stream, "One PlanStream session per server instead of unary");
+  app.add_flag("--real-time", flags.real_time, "Simulator: pace with the wall clock");
+  app.add_option("--trajectory", flags.trajectory_out, "Simulator: write the trajectory CSV");
+  app.add_option("--picture", flags.picture_out, "Simulator: draw the run (PNG or SVG)");
+  app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error or off");
+  app.set_version_flag("--version", std::string("mirage-bridge ") + mirage::kMirageVersion);
+  CLI11_PARSE(app, argc, argv);
+
+  // SIGINT/SIGTERM stop the loop (the robot gets a zero command); a thread of ours takes them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::thread waiter([signals] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    g_stop = true;
+  });
+  waiter.detach();
+  return Run(flags);
+}

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# End-to-end: the main job as a user runs it - a real mirage-server on port 0 and the real
+# mirage-bridge driving the simulated robot through BARN worlds with shipped models, unary and
+# streaming, printing the outcome and writing the trajectory and its picture; bad input refused.
+# Usage: bridge_cli_test.sh MIRAGE_BRIDGE MIRAGE_SERVER MODELS_DIR SHARED_DIR
+set -euo pipefail
+BRIDGE="$1"
+SERVER="$2"
+MODELS="$3"
+SHARED="$4"
+WORK="$(mktemp -d)"
+cleanup() {
+  [ -n "${PID:-}" ] && kill "$PID" 2>/dev/null && wait "$PID" 2>/dev/null || true
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+export MIRAGE_SHARED_DIR="$SHARED"
+
+"$SERVER" --address 127.0.0.1:0 --models "$MODELS" --log-level warn > "$WORK/server.out" 2>&1 &
+PID=$!
+for _ in $(seq 1 100); do
+  grep -q "listening on" "$WORK/server.out" && break
+  sleep 0.1
+done
+PORT="$(sed -n 's/.*listening on 127.0.0.1:\([0-9]*\).*/\1/p' "$WORK/server.out")"
+[ -n "$PORT" ] || fail "server did not start: $(cat "$WORK/server.out")"
+
+# The main job on two worlds, LfH unary and HLSD with its safety layer over PlanStream.
+"$BRIDGE" --world 1 --policy lfh-1.0 --server "127.0.0.1:$PORT" --log-level warn \
+  --trajectory "$WORK/w1.csv" --picture "$WORK/w1.png" > "$WORK/w1.txt" ||
+  fail "world 1 (exit $?): $(cat "$WORK/w1.txt")"
+grep -q "world_001.txt: reached the goal in" "$WORK/w1.txt" || fail "outcome: $(cat "$WORK/w1.txt")"
+grep -q "score 0\.[0-9]" "$WORK/w1.txt" || fail "no score: $(cat "$WORK/w1.txt")"
+head -1 "$WORK/w1.csv" | grep -q "^t,x,y,yaw$" || fail "trajectory header"
+[ "$(wc -l < "$WORK/w1.csv")" -gt 100 ] || fail "trajectory too short"
+head -c 8 "$WORK/w1.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "not a PNG"
+"$BRIDGE" --world 50 --policy hlsd-1.0-safety --stream --server "127.0.0.1:$PORT" \
+  --log-level warn > "$WORK/w50.txt" || fail "world 50 (exit $?): $(cat "$WORK/w50.txt")"
+grep -q "world_050.txt: reached the goal" "$WORK/w50.txt" || fail "stream: $(cat "$WORK/w50.txt")"
+
+# Bad input: an unknown key, a world that does not exist, an unknown policy (every cycle
+# refused by the server: the robot never moves and the run times out, exit 3).
+printf 'rate_hz: 20\nspeed: 3\n' > "$WORK/bad.textproto"
+if "$BRIDGE" --config "$WORK/bad.textproto" 2> "$WORK/bad.err"; then fail "bad config accepted"; fi
+grep -q "bad.textproto: 2:6: .*speed" "$WORK/bad.err" || fail "bad config: $(cat "$WORK/bad.err")"
+if "$BRIDGE" --world 9999 --server "127.0.0.1:$PORT" 2> "$WORK/w.err"; then
+  fail "a missing world was accepted"
+fi
+grep -q "world_9999" "$WORK/w.err" || fail "missing world: $(cat "$WORK/w.err")"
+set +e
+timeout 120 "$BRIDGE" --world 1 --policy no-such --server "127.0.0.1:$PORT" --log-level warn \
+  > "$WORK/np.txt" 2> "$WORK/np.err"
+status=$?
+set -e
+[ "$status" -eq 3 ] || fail "unknown policy: exit $status: $(cat "$WORK/np.txt" "$WORK/np.err")"
+grep -q "timed out" "$WORK/np.txt" || fail "unknown policy outcome: $(cat "$WORK/np.txt")"
+grep -q "NOT_FOUND" "$WORK/np.txt" || fail "unknown policy reason: $(cat "$WORK/np.txt")"
+echo "PASS"
