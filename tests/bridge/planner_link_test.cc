@@ -260,6 +260,30 @@ TEST_P(PlannerLinkTest, AKilledReplicaCostsAtMostOneCycleAndIsUsedAgainOnceResta
               Failed(again), Ms(Slowest(again)));
 }
 
+// A replica that hangs (SIGSTOP: connected, silent) costs its attempt's share of a cycle.
+TEST_P(PlannerLinkTest, AHungReplicaCostsAShareOfACycleNotTheCycle) {
+  StartReplicas(3);
+  std::unique_ptr<bridge::PlannerLink> link = Link(Targets());
+  ASSERT_NE(link, nullptr);
+  ASSERT_EQ(Failed(Run(link.get(), 10)), 0);
+  const int victim = (IndexOf(link->last_server()) + (GetParam() ? 0 : 1)) % 3;
+  servers_[victim]->Signal(SIGSTOP);
+  std::this_thread::sleep_for(milliseconds(50));  // every thread of it stopped
+  const std::vector<Cycle> after = Run(link.get(), 40);
+  servers_[victim]->Signal(SIGCONT);
+  EXPECT_EQ(Failed(after), 0);
+  for (const Cycle& c : after) {
+    EXPECT_NE(c.server, servers_[victim]->target());
+    EXPECT_LE(c.took, kDeadline + kLate);
+  }
+  EXPECT_GE(after[0].took, kDeadline / 3 - milliseconds(1)) << "the first cycle waited its share";
+  std::printf(
+      "[measured] %s, SIGSTOP of 1 of 3: failed cycles %d of 40, failover cycle %.2f ms, "
+      "slowest %.2f ms, %lld attempts on the hung one\n",
+      Mode(), Failed(after), Ms(after[0].took), Ms(Slowest(after)),
+      static_cast<long long>(link->stats().replicas[victim].attempts));
+}
+
 TEST_P(PlannerLinkTest, WithEveryReplicaDownEachCycleFailsByItsDeadline) {
   StartReplicas(3);
   std::unique_ptr<bridge::PlannerLink> link = Link(Targets());
