@@ -22,6 +22,9 @@ mirage_library(bridge_sim
     sim_robot.cc
   DEPS mirage::sim mirage::planner_api absl::status absl::statusor absl::strings Threads::Threads)
 
+# The ROS 1 robot backend and mirage-ros-sim, when ROS is found (MIRAGE_WITH_ROS).
+add_subdirectory(ros)
+
 # mirage-bridge: the simulated robot always, ROS 1 when it was built.
 add_executable(mirage-bridge bridge_main.cc)
 target_link_libraries(mirage-bridge PRIVATE mirage::bridge_core mirage::bridge_link

@@ -11,6 +11,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format openssl bc
   python3 python3-grpcio python3-protobuf
+  # ROS 1: the bridge's ROS backend and mirage-ros-sim; roscore and rostopic for their test
+  ros-core libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
 )
 
 missing=()

@@ -160,6 +160,26 @@ target_compile_definitions(planner_link_test
 add_dependencies(planner_link_test mirage-server)
 mirage_test(sim_robot_test bridge/sim_robot_test.cc DEPS mirage::bridge_sim mirage::dwa)
 
+# The robot bridge, ROS (built when bridge/ros is: MIRAGE_WITH_ROS): the message conversions,
+# then against a real roscore (ros_robot_test.sh starts it) RosRobot with in-process peers and
+# mirage-ros-sim driven through a RosRobot; those two binaries only run under the script.
+if(TARGET mirage::bridge_ros)
+  mirage_test(ros_convert_test bridge/ros_convert_test.cc DEPS mirage::bridge_ros)
+  foreach(t ros_robot_test ros_sim_test)
+    add_executable(${t} bridge/${t}.cc)
+    target_link_libraries(${t} PRIVATE mirage::bridge_ros mirage::test_support GTest::gtest_main)
+    target_compile_definitions(${t} PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                            MIRAGE_ROS_SIM_BINARY="$<TARGET_FILE:mirage-ros-sim>")
+    mirage_set_warnings(${t})
+  endforeach()
+  add_dependencies(ros_sim_test mirage-ros-sim)
+  add_test(NAME ros_robot
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros_robot_test.sh
+                   $<TARGET_FILE:ros_robot_test> $<TARGET_FILE:ros_sim_test>
+                   $<TARGET_FILE:mirage-ros-sim> ${PROJECT_SOURCE_DIR}/../shared/barn)
+  set_tests_properties(ros_robot PROPERTIES TIMEOUT 120)
+endif()
+
 # Style: every C++ source is clang-formatted (.clang-format).
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
