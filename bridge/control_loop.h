@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "bridge/planner_link.h"
@@ -91,6 +92,9 @@ class ControlLoop {
   absl::Status Run(const std::atomic<bool>& stop, const Observer& observer = nullptr);
 
   const LoopStats& stats() const { return stats_; }
+  // The 'p'-th percentile (nearest rank, p in (0, 100]) of the answered requests' round trips,
+  // milliseconds; 0 before any.
+  double RequestMsPercentile(double p) const;
 
  private:
   // Zero command with 'state' (and 'reason' when stopped).
@@ -111,6 +115,7 @@ class ControlLoop {
   bool stopped_ = false;     // the last cycle was a safety stop
   std::string last_reason_;  // logged on change only
   double start_wall_ = 0.0;
+  std::vector<double> request_ms_;  // answered requests' round trips
 };
 
 }  // namespace mirage::bridge
