@@ -130,6 +130,7 @@ int RunRos(const bridge::BridgeSettings& s, bridge::PlannerLink* link) {
   options.goal_reached_topic = s.ros.goal_reached_topic;
   options.odom_frame = s.ros.odom_frame;
   options.laser_mount = s.ros.laser_mount;
+  options.sigint_handler = false;  // SIGINT/SIGTERM are ours: they stop the loop
   absl::StatusOr<std::unique_ptr<bridge::RosRobot>> robot =
       bridge::RosRobot::Create(options, "mirage_bridge");
   if (!robot.ok()) {

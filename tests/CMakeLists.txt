@@ -178,6 +178,13 @@ if(TARGET mirage::bridge_ros)
                    $<TARGET_FILE:ros_robot_test> $<TARGET_FILE:ros_sim_test>
                    $<TARGET_FILE:mirage-ros-sim> ${PROJECT_SOURCE_DIR}/../shared/barn)
   set_tests_properties(ros_robot PROPERTIES TIMEOUT 120)
+  # The whole loop over ROS: roscore, mirage-server, mirage-bridge --robot ros, mirage-ros-sim.
+  add_test(NAME ros_bridge
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros_bridge_test.sh
+                   $<TARGET_FILE:mirage-bridge> $<TARGET_FILE:mirage-ros-sim>
+                   $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models
+                   ${PROJECT_SOURCE_DIR}/../shared/barn)
+  set_tests_properties(ros_bridge PROPERTIES TIMEOUT 180)
 endif()
 
 # Style: every C++ source is clang-formatted (.clang-format).
