@@ -166,8 +166,10 @@ TEST_F(BridgeEndToEndTest, KilledServerStopsTheRobotWithin200MsAndARestartResume
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   const std::optional<CycleReport> stop = drive.FirstAfter(killed_at, CycleState::kStopped);
   ASSERT_TRUE(stop.has_value()) << "no safety stop after the server died";
-  EXPECT_LE(stop->wall_s - killed_at,
-            0.2 + 0.05);  // the kill happened within a cycle of 'killed_at'
+  // The kill came within one cycle after 'killed_at'.
+  EXPECT_LE(stop->wall_s - killed_at, 0.2 + 0.05);
+  std::printf("measured: server killed -> zero command within %.0f ms (%s)\n",
+              (stop->wall_s - killed_at) * 1e3, stop->reason.c_str());
   EXPECT_EQ(stop->command.v, 0.0);
   EXPECT_EQ(stop->command.w, 0.0);
   EXPECT_NE(stop->reason.find("server"), std::string::npos) << stop->reason;
