@@ -1,0 +1,111 @@
+# syntax=docker/dockerfile:1
+# Mirage container images: one Dockerfile, two images, one compile.
+#
+#   docker build -f docker/Dockerfile --target server -t mirage-server .   # from the repo root
+#   docker build -f docker/Dockerfile --target bridge -t mirage-bridge .
+#
+# (podman: add --format docker so that the HEALTHCHECK is kept; OCI images have none.)
+# Stages:
+#   build    Debian's dev packages; compiles mirage-server, mirage-bridge and the mirage CLI
+#            (no ROS, no tests, no benchmarks; -march=x86-64-v3 so the binaries run on any
+#            AVX2 machine, not only the build machine).
+#   runtime  bookworm-slim + the runtime libraries only, a non-root user. Shared by both images,
+#            so its layer is stored once.
+#   server   mirage-server, the mirage CLI (its `health` command is the HEALTHCHECK) and the
+#            shipped models, listening on 0.0.0.0:50051 (gRPC) and 0.0.0.0:9464 (/metrics).
+#   bridge   mirage-bridge and the mirage CLI. The BARN worlds are not in the repository and
+#            not in the image: mount them at /data/barn (docs/containers.md), or build
+#            docker/bridge-barn.Dockerfile on top.
+# docs/containers.md explains every choice.
+
+ARG DEBIAN_IMAGE=debian:bookworm-slim
+
+# ---------------------------------------------------------------------------------------------
+FROM ${DEBIAN_IMAGE} AS build
+ARG DEBIAN_FRONTEND=noninteractive
+# What scripts/install_deps.sh installs for the build, less ROS, the tests' and benchmarks'
+# libraries and the tools; ccache makes a rebuild after a small change cheap (cache mount below).
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends \
+      build-essential ccache cmake ninja-build pkg-config \
+      libabsl-dev libeigen3-dev libspdlog-dev libcli11-dev \
+      libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc \
+      libcairo2-dev \
+ && rm -rf /var/lib/apt/lists/*
+
+WORKDIR /src
+# Only what the three binaries are built from: a change to docs/, tests/ or bench/ keeps the
+# cached compile layer.
+COPY CMakeLists.txt ./
+COPY cmake/ cmake/
+COPY core/ core/
+COPY proto/ proto/
+COPY server/ server/
+COPY client/ client/
+COPY bridge/ bridge/
+
+ARG MIRAGE_ARCH=x86-64-v3
+ARG JOBS=2
+ENV CCACHE_DIR=/root/.cache/ccache
+RUN --mount=type=cache,target=/root/.cache/ccache \
+    cmake -S . -B /build -G Ninja \
+      -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
+      -DMIRAGE_ARCH=${MIRAGE_ARCH} \
+      -DMIRAGE_WITH_ROS=OFF \
+      -DMIRAGE_BUILD_TESTS=OFF \
+      -DMIRAGE_BUILD_BENCHMARKS=OFF \
+ && cmake --build /build -j "${JOBS}" --target mirage-server mirage-bridge mirage \
+ && mkdir -p /out \
+ && cp /build/server/mirage-server /build/bridge/mirage-bridge /build/client/mirage /out/ \
+ && strip --strip-unneeded /out/* \
+ && (ccache --show-stats || true)
+
+# ---------------------------------------------------------------------------------------------
+FROM ${DEBIAN_IMAGE} AS runtime
+ARG DEBIAN_FRONTEND=noninteractive
+# The shared libraries the binaries link (ldd), by their Debian runtime package names:
+#   gRPC (libgrpc++1.51 -> libgrpc29, libabsl20220623, libre2-9, libc-ares2, libssl3),
+#   protobuf (libprotobuf32), spdlog (libspdlog1.10 -> libfmt9), cairo (libcairo2: the bridge's
+#   and the CLI's pictures) and the font the pictures' text uses (fonts-dejavu-core).
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends \
+      libgrpc++1.51 libprotobuf32 libspdlog1.10 libcairo2 fonts-dejavu-core \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --user-group --home-dir /nonexistent --no-create-home \
+      --shell /usr/sbin/nologin mirage
+LABEL org.opencontainers.image.title="mirage" \
+      org.opencontainers.image.description="Mirage: hallucination-trained local planners over gRPC"
+
+# ---------------------------------------------------------------------------------------------
+FROM runtime AS server
+COPY --from=build /out/mirage-server /out/mirage /usr/local/bin/
+COPY models/*.model /usr/share/mirage/models/
+COPY docker/server.textproto /etc/mirage/server.textproto
+USER mirage:mirage
+WORKDIR /nonexistent
+# 50051: gRPC (mirage.v1.Planner, grpc.health.v1, reflection); 9464: Prometheus /metrics and
+# /healthz.
+EXPOSE 50051 9464
+# The standard gRPC health check, by the CLI in the image (Kubernetes uses its native grpc
+# probe instead: deploy/k8s/).
+HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
+  CMD ["mirage", "health", "-s", "127.0.0.1:50051", "--timeout", "2"]
+# SIGTERM: NOT_SERVING, then calls in flight get drain_timeout_s (5 s), then exit 0.
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["mirage-server", "--config", "/etc/mirage/server.textproto"]
+
+# ---------------------------------------------------------------------------------------------
+FROM runtime AS bridge
+COPY --from=build /out/mirage-bridge /out/mirage /usr/local/bin/
+# The simulated robot reads $MIRAGE_SHARED_DIR/barn/worlds/world_NNN.txt and
+# $MIRAGE_SHARED_DIR/barn/containment_walls.txt: mount the BARN folder at /data/barn (read-only).
+ENV MIRAGE_SHARED_DIR=/data
+# /out: trajectories and pictures (--trajectory /out/..., --picture /out/...); owned by the
+# non-root user so that a fresh named volume mounted there is writable.
+RUN mkdir -p /data /out && chown mirage:mirage /out
+USER mirage:mirage
+WORKDIR /out
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["mirage-bridge"]
+CMD ["--help"]
