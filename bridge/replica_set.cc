@@ -46,6 +46,7 @@ absl::Status ReplicaSet::Connect(Replica* replica) const {
       client::MakeChannel(channel_options, NextChannelId());
   if (!channel.ok()) return channel.status();
   replica->channel = *std::move(channel);
+  replica->made = Clock::now();
   // Start connecting now, in the background, so that the first cycle on this replica (maybe a
   // failover) does not also pay for the TCP and TLS handshakes.
   replica->channel->GetState(/*try_to_connect=*/true);
@@ -94,7 +95,8 @@ v1::Planner::Stub* ReplicaSet::BeginAttempt(int i, Round* round, Clock::time_poi
                                 [](const auto& channel) { return channel.use_count() == 1; }),
                  retired_.end());
   Replica& replica = replicas_[i];
-  if (replica.channel->GetState(/*try_to_connect=*/false) == GRPC_CHANNEL_TRANSIENT_FAILURE) {
+  if (now - replica.made >= Seconds(replica.backoff_s) &&
+      replica.channel->GetState(/*try_to_connect=*/false) == GRPC_CHANNEL_TRANSIENT_FAILURE) {
     // A failed TLS file read keeps the old channel: gRPC's own reconnect still applies to it.
     Replica fresh;
     fresh.target = replica.target;
@@ -102,6 +104,7 @@ v1::Planner::Stub* ReplicaSet::BeginAttempt(int i, Round* round, Clock::time_poi
       retired_.push_back(std::move(replica.channel));
       replica.channel = std::move(fresh.channel);
       replica.stub = std::move(fresh.stub);
+      replica.made = fresh.made;
     }
   }
   return replica.stub.get();

@@ -46,8 +46,9 @@ class ReplicaSet {
                                     Clock::time_point deadline) const;
 
   // Before an attempt on 'i': records it in 'round' and the counters, and replaces a channel in
-  // TRANSIENT_FAILURE by a fresh one, so a restarted server is reached now rather than after
-  // gRPC's own reconnect backoff (1 s growing to 120 s).
+  // TRANSIENT_FAILURE by a fresh one once the replica's backoff has passed since the channel was
+  // made, so a restarted server is reached after our backoff rather than gRPC's own reconnect
+  // backoff (1 s growing to 120 s). Earlier (a last resort), the failed channel answers at once.
   v1::Planner::Stub* BeginAttempt(int i, Round* round, Clock::time_point now);
 
   // 'i' answered: up again, backoff reset.
@@ -64,6 +65,7 @@ class ReplicaSet {
     std::string target;
     std::shared_ptr<grpc::Channel> channel;
     std::unique_ptr<v1::Planner::Stub> stub;
+    Clock::time_point made{};  // when the channel was made
     Clock::time_point down_until{};
     double backoff_s = 0.0;
   };

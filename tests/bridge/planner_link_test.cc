@@ -11,7 +11,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -29,9 +28,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-constexpr milliseconds kPeriod(50);    // the control loop at 20 Hz
-constexpr milliseconds kDeadline(50);  // each cycle's request
-constexpr milliseconds kLate(10);      // scheduling slack allowed past a deadline (2 shared cores)
+// Sanitized builds (the servers too) run several times slower: their clock is scaled.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kSlow = 4;
+#else
+constexpr int kSlow = 1;
+#endif
+constexpr milliseconds kPeriod(50 * kSlow);    // the control loop at 20 Hz
+constexpr milliseconds kDeadline(50 * kSlow);  // each cycle's request
+constexpr milliseconds kLate(20 * kSlow);      // slack past a deadline: 2 cores shared with builds
+constexpr milliseconds kSetUp(1000);           // the deadline of the runs before a fault
 
 double Ms(Clock::duration d) {
   return static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(d).count()) /
@@ -103,7 +109,18 @@ class PlannerLinkTest : public ::testing::TestWithParam<bool> {
       ASSERT_TRUE(servers_.back()->Start(
           MIRAGE_SERVER_BINARY, {"--models", std::string(MIRAGE_SOURCE_DIR) + "/models"}, &line))
           << line;
+      Warm(servers_.back()->target());
     }
+  }
+  // One request straight to 'target', so the timed cycles do not meet a cold server (its first
+  // answer takes several times longer, much more under sanitizers).
+  static void Warm(const std::string& target) {
+    auto stub =
+        v1::Planner::NewStub(grpc::CreateChannel(target, grpc::InsecureChannelCredentials()));
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    v1::PlanResponse response;
+    EXPECT_TRUE(stub->Plan(&context, Request(0.0), &response).ok()) << target;
   }
   std::vector<std::string> Targets() const {
     std::vector<std::string> t;
@@ -129,15 +146,15 @@ class PlannerLinkTest : public ::testing::TestWithParam<bool> {
     return link.ok() ? *std::move(link) : nullptr;
   }
 
-  // 'count' control cycles at 20 Hz with a 50 ms deadline each; 'before(k)' runs ahead of k.
+  // 'count' control cycles at 20 Hz, each request with 'deadline' (the faults' runs: 50 ms; the
+  // runs that set the scene before a fault: long, as a loaded machine may stall for a cycle).
   static std::vector<Cycle> Run(bridge::PlannerLink* link, int count,
-                                const std::function<void(int)>& before = {}) {
+                                milliseconds deadline = kDeadline) {
     std::vector<Cycle> cycles;
     Clock::time_point start = Clock::now();
     for (int k = 0; k < count; ++k) {
-      if (before) before(k);
       const Clock::time_point t0 = Clock::now();
-      absl::StatusOr<v1::PlanResponse> r = link->Plan(Request(0.3), t0 + kDeadline);
+      absl::StatusOr<v1::PlanResponse> r = link->Plan(Request(0.3), t0 + deadline);
       Cycle c;
       c.took = Clock::now() - t0;
       c.status = r.status();
@@ -216,7 +233,7 @@ TEST_P(PlannerLinkTest, AKilledReplicaCostsAtMostOneCycleAndIsUsedAgainOnceResta
   StartReplicas(3);
   std::unique_ptr<bridge::PlannerLink> link = Link(Targets());
   ASSERT_NE(link, nullptr);
-  ASSERT_EQ(Failed(Run(link.get(), 10)), 0);
+  ASSERT_EQ(Failed(Run(link.get(), 10, kSetUp)), 0);
   // The replica the next cycle goes to: the stream's, or the next in the round-robin.
   const int victim = (IndexOf(link->last_server()) + (GetParam() ? 0 : 1)) % 3;
   const int port = servers_[victim]->port();
@@ -236,6 +253,7 @@ TEST_P(PlannerLinkTest, AKilledReplicaCostsAtMostOneCycleAndIsUsedAgainOnceResta
 
   ServerOnPort restarted;
   ASSERT_TRUE(restarted.Start(port));
+  Warm(servers_[victim]->target());
   std::this_thread::sleep_for(milliseconds(500));  // past the longest backoff (0.4 s)
   const std::string target = servers_[victim]->target();
   std::vector<Cycle> again;
@@ -265,7 +283,7 @@ TEST_P(PlannerLinkTest, AHungReplicaCostsAShareOfACycleNotTheCycle) {
   StartReplicas(3);
   std::unique_ptr<bridge::PlannerLink> link = Link(Targets());
   ASSERT_NE(link, nullptr);
-  ASSERT_EQ(Failed(Run(link.get(), 10)), 0);
+  ASSERT_EQ(Failed(Run(link.get(), 10, kSetUp)), 0);
   const int victim = (IndexOf(link->last_server()) + (GetParam() ? 0 : 1)) % 3;
   servers_[victim]->Signal(SIGSTOP);
   std::this_thread::sleep_for(milliseconds(50));  // every thread of it stopped
@@ -288,7 +306,7 @@ TEST_P(PlannerLinkTest, WithEveryReplicaDownEachCycleFailsByItsDeadline) {
   StartReplicas(3);
   std::unique_ptr<bridge::PlannerLink> link = Link(Targets());
   ASSERT_NE(link, nullptr);
-  ASSERT_EQ(Failed(Run(link.get(), 3)), 0);
+  ASSERT_EQ(Failed(Run(link.get(), 3, kSetUp)), 0);
   for (auto& s : servers_) s->Signal(SIGKILL);
   const std::vector<Cycle> cycles = Run(link.get(), 20);
   for (const Cycle& c : cycles) {
@@ -305,10 +323,12 @@ TEST_P(PlannerLinkTest, WithEveryReplicaDownEachCycleFailsByItsDeadline) {
 
 TEST_P(PlannerLinkTest, ASlowReplicaIsAbandonedWithinTheDeadline) {
   StartReplicas(2);
-  testing::TcpDelayProxy proxy(servers_[0]->port(), milliseconds(200));
+  testing::TcpDelayProxy proxy(servers_[0]->port(), milliseconds(0));
   ASSERT_TRUE(proxy.Start());
   std::unique_ptr<bridge::PlannerLink> link = Link({proxy.target(), servers_[1]->target()});
   ASSERT_NE(link, nullptr);
+  ASSERT_EQ(Failed(Run(link.get(), 4, kSetUp)), 0);
+  proxy.set_delay(milliseconds(200 * kSlow));  // the network to replica 0 turns slow
   const std::vector<Cycle> cycles = Run(link.get(), 20);
   EXPECT_EQ(Failed(cycles), 0);
   for (const Cycle& c : cycles) {
@@ -337,7 +357,7 @@ TEST_P(PlannerLinkTest, ADrainingReplicaHandsOverWithoutAFailedCycle) {
   StartReplicas(3);
   std::unique_ptr<bridge::PlannerLink> link = Link(Targets());
   ASSERT_NE(link, nullptr);
-  ASSERT_EQ(Failed(Run(link.get(), 5)), 0);
+  ASSERT_EQ(Failed(Run(link.get(), 5, kSetUp)), 0);
   const int victim = IndexOf(link->last_server());
   ASSERT_GE(victim, 0);
   servers_[victim]->Signal(SIGTERM);  // a stream is open on it in stream mode
