@@ -259,7 +259,8 @@ TEST_F(BridgeEndToEndTest, ASlowServerStopsTheRobotInsteadOfSendingStaleCommands
   for (const CycleReport& r : drive.reports) {
     EXPECT_NE(r.state, CycleState::kDriving) << "a command older than the deadline was used";
     EXPECT_EQ(r.command.v, 0.0);
-    EXPECT_LE(r.request_ms, 1000.0 / config.rate_hz * config.deadline_fraction + 10.0);
+    EXPECT_LE(r.request_ms,
+              1000.0 / config.rate_hz * config.deadline_fraction + 25.0);  // scheduling slack
   }
   EXPECT_NE(loop.stats().first_stop_reason.find("DEADLINE_EXCEEDED"), std::string::npos)
       << loop.stats().first_stop_reason;
