@@ -6,8 +6,6 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -55,43 +53,6 @@ v1::PlanRequest Request(double goal_y, const std::string& policy = "hlsd-1.0") {
   r.mutable_velocity()->set_v(0.4);
   return r;
 }
-
-// A server started on a given port: a killed replica restarted where it was (ServerProcess
-// always asks for port 0).
-class ServerOnPort {
- public:
-  ~ServerOnPort() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (out_ != nullptr) std::fclose(out_);
-  }
-  bool Start(int port) {
-    int fds[2];
-    if (pipe(fds) != 0) return false;
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(fds[1], STDOUT_FILENO);
-      close(fds[0]);
-      close(fds[1]);
-      const std::string address = "127.0.0.1:" + std::to_string(port);
-      const std::string models = std::string(MIRAGE_SOURCE_DIR) + "/models";
-      execl(MIRAGE_SERVER_BINARY, MIRAGE_SERVER_BINARY, "--address", address.c_str(), "--models",
-            models.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(fds[1]);
-    out_ = fdopen(fds[0], "r");
-    char line[512];
-    return std::fgets(line, sizeof(line), out_) != nullptr &&
-           std::string(line).find("listening on") != std::string::npos;
-  }
-
- private:
-  pid_t pid_ = -1;
-  FILE* out_ = nullptr;
-};
 
 struct Cycle {
   absl::Status status;
@@ -251,8 +212,13 @@ TEST_P(PlannerLinkTest, AKilledReplicaCostsAtMostOneCycleAndIsUsedAgainOnceResta
       Mode(), Failed(after), Ms(after[0].took), Ms(Slowest(after)),
       static_cast<long long>(link->stats().retries));
 
-  ServerOnPort restarted;
-  ASSERT_TRUE(restarted.Start(port));
+  testing::ServerProcess restarted;
+  std::string line;
+  ASSERT_TRUE(restarted.Start(MIRAGE_SERVER_BINARY,
+                              {"--address", "127.0.0.1:" + std::to_string(port), "--models",
+                               std::string(MIRAGE_SOURCE_DIR) + "/models"},
+                              &line))
+      << line;
   Warm(servers_[victim]->target());
   std::this_thread::sleep_for(milliseconds(500));  // past the longest backoff (0.4 s)
   const std::string target = servers_[victim]->target();
