@@ -9,7 +9,8 @@
 # (podman-compose takes the same commands; tests/containers/containers_test.sh runs them.)
 # The BARN worlds are not in the repository: MIRAGE_BARN_DIR names the folder (default
 # ../shared/barn beside the checkout), mounted read-only at /data/barn in the bridge.
-# Ports are published on 127.0.0.1 only: gRPC 50051-50053, metrics 9464-9466.
+# Ports are published on 127.0.0.1 only: gRPC 50051-50053, metrics 9464-9466 (MIRAGE_GRPC_PORT_N
+# and MIRAGE_METRICS_PORT_N change them).
 
 name: mirage
 
@@ -36,13 +37,19 @@ x-server: &server
 services:
   server-1:
     <<: *server
-    ports: ["127.0.0.1:50051:50051", "127.0.0.1:9464:9464"]
+    ports:
+      - "127.0.0.1:${MIRAGE_GRPC_PORT_1:-50051}:50051"
+      - "127.0.0.1:${MIRAGE_METRICS_PORT_1:-9464}:9464"
   server-2:
     <<: *server
-    ports: ["127.0.0.1:50052:50051", "127.0.0.1:9465:9464"]
+    ports:
+      - "127.0.0.1:${MIRAGE_GRPC_PORT_2:-50052}:50051"
+      - "127.0.0.1:${MIRAGE_METRICS_PORT_2:-9465}:9464"
   server-3:
     <<: *server
-    ports: ["127.0.0.1:50053:50051", "127.0.0.1:9466:9464"]
+    ports:
+      - "127.0.0.1:${MIRAGE_GRPC_PORT_3:-50053}:50051"
+      - "127.0.0.1:${MIRAGE_METRICS_PORT_3:-9466}:9464"
 
   bridge:
     image: localhost/mirage-bridge:latest

@@ -86,7 +86,8 @@ spec:
             preStop:
               exec:
                 command: ["sleep", "5"]
-          # One plan is about a millisecond of one core; memory is the four models and gRPC.
+          # A plan costs about 0.35 ms of one core (lfh-1.0; hlsd-1.0 0.1 ms), so a 20 Hz robot
+          # needs under 1% of a core; memory peaked at 33 MiB under load (BENCHMARKS.md).
           # The CPU limit is generous on purpose: CFS throttling stalls a pod for the rest of
           # its 100 ms period, longer than the bridge's 40 ms deadline.
           resources:

@@ -1,0 +1,353 @@
+#!/usr/bin/env bash
+# The container images end to end, with podman on this machine (../shared/CONTAINERS.md):
+#  1. installs podman, buildah, podman-compose, runc and debootstrap when missing;
+#  2. makes the base image debian:bookworm-slim without a registry: debootstrap (minbase) from
+#     the mirror that this machine's apt sources name, trimmed as Debian's -slim images are, and
+#     imported under that name, so that the Dockerfile's FROM line stays as users expect
+#     (kept in podman's storage and as a tarball in the cache folder for the next run);
+#  3. lints docker/compose.yaml and deploy/k8s/ (lint_k8s.sh);
+#  4. builds the server and bridge images (docker/Dockerfile, --pull=never, layer cache and
+#     ccache kept between runs) and the bridge image with the BARN worlds baked in;
+#  5. checks the images: no compilers, a non-root user, no missing library, the HEALTHCHECK,
+#     the Kubernetes ConfigMap's server config accepted by the server;
+#  6. starts the compose stack's three server replicas, waits for their gRPC health, lets the
+#     bridge drive the simulated robot (real time) through a BARN world against all three,
+#     kills one replica during the drive and checks that the robot still reaches the goal;
+#  7. tears everything down (also on failure) and prints the durations and the image sizes.
+# Ends with "containers_test: N passed, N failed"; exits non-zero on any failure.
+#
+# Usage: tests/containers/containers_test.sh [--fresh-base] [--no-cache] [--keep]
+#   --fresh-base  debootstrap the base image again even when one is cached
+#   --no-cache    build the images without podman's layer cache (ccache stays)
+#   --keep        leave the compose stack running (then: podman-compose -p mirage-ct down -v)
+# Environment:
+#   MIRAGE_CONTAINERS_CACHE  cache folder (default /var/cache/mirage-containers)
+#   MIRAGE_BARN_DIR          the BARN folder (default $MIRAGE_SHARED_DIR/barn, else ../shared/barn)
+#   MIRAGE_WORLD             the world the bridge drives (default 1)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+ROOT="$PWD"
+
+FRESH_BASE=0
+NO_CACHE=()
+KEEP=0
+for arg in "$@"; do
+  case "$arg" in
+    --fresh-base) FRESH_BASE=1 ;;
+    --no-cache) NO_CACHE=(--no-cache) ;;
+    --keep) KEEP=1 ;;
+    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    *) echo "containers_test: unknown option '$arg'" >&2; exit 2 ;;
+  esac
+done
+
+CACHE="${MIRAGE_CONTAINERS_CACHE:-/var/cache/mirage-containers}"
+if [ -z "${MIRAGE_BARN_DIR:-}" ]; then
+  if [ -n "${MIRAGE_SHARED_DIR:-}" ]; then MIRAGE_BARN_DIR="$MIRAGE_SHARED_DIR/barn"
+  else MIRAGE_BARN_DIR="$(cd "$ROOT/.." && pwd)/shared/barn"; fi
+fi
+export MIRAGE_BARN_DIR
+export MIRAGE_WORLD="${MIRAGE_WORLD:-1}"
+BASE_IMAGE=docker.io/library/debian:bookworm-slim
+SERVER_IMAGE=localhost/mirage-server:latest
+BRIDGE_IMAGE=localhost/mirage-bridge:latest
+BARN_IMAGE=localhost/mirage-bridge-barn:latest
+PROJECT=mirage-ct
+COMPOSE=(podman-compose -p "$PROJECT" -f docker/compose.yaml)
+OUT="$ROOT/out/containers"
+mkdir -p "$OUT"
+# crun and the default ulimits fail on these machines (CONTAINERS.md); harmless elsewhere.
+export CONTAINERS_CONF="$ROOT/tests/containers/containers.conf"
+
+passed=0
+failed=0
+TIMES=()
+T0=$(date +%s)
+ok() { echo "containers_test: ok   $*"; passed=$((passed + 1)); }
+fail() { echo "containers_test: FAIL $*" >&2; failed=$((failed + 1)); }
+die() { fail "$*"; exit 1; }
+phase_start() { PHASE="$1"; PHASE_T=$(date +%s); echo "== $1"; }
+phase_end() { TIMES+=("$(printf '%-30s %5d s' "$PHASE" $(( $(date +%s) - PHASE_T )))"); }
+mb() { awk -v b="$1" 'BEGIN { printf "%.1f MB", b / 1e6 }'; }
+image_size() { podman image inspect --format '{{.Size}}' "$1"; }
+
+STACK_UP=0
+report() {
+  local status=$?
+  if [ "$STACK_UP" -eq 1 ]; then
+    for c in $(podman ps -a --format '{{.Names}}' --filter "label=io.podman.compose.project=$PROJECT"); do
+      podman logs "$c" >"$OUT/$c.log" 2>&1 || true
+    done
+    if [ "$KEEP" -eq 0 ]; then
+      phase_start "teardown"
+      "${COMPOSE[@]}" down -v -t 10 >"$OUT/compose-down.log" 2>&1 || true
+      podman ps -aq --filter "label=io.podman.compose.project=$PROJECT" | xargs -r podman rm -f >/dev/null 2>&1 || true
+      podman volume rm -f "${PROJECT}_bridge-out" >/dev/null 2>&1 || true
+      podman network rm -f "${PROJECT}_default" >/dev/null 2>&1 || true
+      phase_end
+    fi
+  fi
+  [ -n "${SCRATCH:-}" ] && rm -rf "$SCRATCH"
+  echo
+  echo "containers_test: durations"
+  for t in "${TIMES[@]}"; do echo "  $t"; done
+  printf '  %-30s %5d s\n' total $(( $(date +%s) - T0 ))
+  if command -v podman >/dev/null; then
+    echo "containers_test: image sizes (uncompressed, as podman images shows them)"
+    local base=0 s
+    base=$(image_size "$BASE_IMAGE" 2>/dev/null || echo 0)
+    for img in "$BASE_IMAGE" "$SERVER_IMAGE" "$BRIDGE_IMAGE" "$BARN_IMAGE"; do
+      s=$(image_size "$img" 2>/dev/null) || continue
+      if [ "$img" = "$BASE_IMAGE" ]; then printf '  %-44s %s\n' "$img" "$(mb "$s")"
+      else printf '  %-44s %s (%s over the base)\n' "$img" "$(mb "$s")" "$(mb $((s - base)))"; fi
+    done
+  fi
+  [ "$status" -ne 0 ] && [ "$failed" -eq 0 ] && failed=1
+  echo "containers_test: $passed passed, $failed failed"
+  [ "$failed" -eq 0 ] || exit 1
+  exit "$status"
+}
+trap report EXIT
+SCRATCH="$(mktemp -d)"
+
+# --- 1. tools ------------------------------------------------------------------------------
+phase_start "install tools"
+missing=()
+for p in podman buildah podman-compose runc debootstrap curl; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >"$OUT/apt.log" 2>&1 ||
+    { tail -20 "$OUT/apt.log" >&2; die "apt-get install ${missing[*]}"; }
+fi
+[ -d "$MIRAGE_BARN_DIR/worlds" ] || die "no BARN worlds in $MIRAGE_BARN_DIR (set MIRAGE_BARN_DIR)"
+phase_end
+
+# --- 2. the base image ---------------------------------------------------------------------
+# The Debian mirror of this machine's apt sources (deb822 .sources, else one-line .list):
+# read at run time, never written into the project.
+debian_mirror() {
+  local f
+  for f in /etc/apt/sources.list.d/*.sources; do
+    [ -r "$f" ] || continue
+    awk 'BEGIN { RS = ""; FS = "\n" }
+      { types = ""; uris = ""; suites = ""
+        for (i = 1; i <= NF; i++) {
+          if ($i ~ /^#/) continue
+          if ($i ~ /^Types:/) types = $i
+          if ($i ~ /^URIs:/) uris = $i
+          if ($i ~ /^Suites:/) suites = $i
+        }
+        if (types ~ /[ \t]deb([ \t]|$)/ && suites ~ /[ \t]bookworm([ \t]|$)/) {
+          sub(/^URIs:[ \t]*/, "", uris); split(uris, u, /[ \t]+/); print u[1]; exit
+        } }' "$f"
+  done | head -n1 | grep . && return 0
+  cat /etc/apt/sources.list /etc/apt/sources.list.d/*.list 2>/dev/null |
+    awk '$1 == "deb" { i = 2; if ($2 ~ /^\[/) { while ($i !~ /\]$/) i++; i++ }
+                       if ($(i + 1) == "bookworm") { print $i; exit } }' | grep .
+}
+# What Debian's own -slim images drop (debuerreotype-slimify): documentation, man pages,
+# locales, apt lists and caches; dpkg keeps them out of later installs too.
+slim_rootfs() {
+  local r="$1"
+  cat >"$r/etc/dpkg/dpkg.cfg.d/docker" <<'EOF'
+path-exclude /usr/share/doc/*
+path-include /usr/share/doc/*/copyright
+path-exclude /usr/share/groff/*
+path-exclude /usr/share/info/*
+path-exclude /usr/share/linda/*
+path-exclude /usr/share/lintian/overrides/*
+path-exclude /usr/share/locale/*
+path-exclude /usr/share/man/*
+EOF
+  cat >"$r/etc/apt/apt.conf.d/docker-clean" <<'EOF'
+DPkg::Post-Invoke { "rm -f /var/cache/apt/archives/*.deb /var/cache/apt/archives/partial/*.deb /var/cache/apt/*.bin || true"; };
+APT::Update::Post-Invoke { "rm -f /var/cache/apt/archives/*.deb /var/cache/apt/archives/partial/*.deb /var/cache/apt/*.bin || true"; };
+Dir::Cache::pkgcache "";
+Dir::Cache::srcpkgcache "";
+EOF
+  printf 'Acquire::GzipIndexes "true";\nAcquire::CompressionTypes::Order:: "gz";\n' \
+    >"$r/etc/apt/apt.conf.d/docker-gzip-indexes"
+  printf 'APT::AutoRemove::SuggestsImportant "false";\n' \
+    >"$r/etc/apt/apt.conf.d/docker-autoremove-suggests"
+  find "$r/usr/share/doc" -mindepth 1 -not -name copyright -not -type d -delete
+  find "$r/usr/share/doc" -mindepth 1 -type d -empty -delete
+  rm -rf "$r"/usr/share/{groff,info,linda,lintian/overrides,locale,man}/* \
+    "$r"/var/lib/apt/lists/* "$r"/var/cache/apt/* "$r"/var/log/*.log "$r"/var/log/apt/* \
+    "$r"/tmp/* "$r"/var/tmp/*
+}
+import_base() {  # TARBALL
+  podman import --change 'CMD ["/bin/bash"]' \
+    --change 'LABEL org.mirage.base="debootstrap bookworm minbase, slimmed"' \
+    "$1" "$BASE_IMAGE" >/dev/null
+}
+phase_start "base image"
+BASE_TAR="$CACHE/debian-bookworm-slim.rootfs.tar"
+if [ "$FRESH_BASE" -eq 1 ]; then
+  rm -f "$BASE_TAR"
+  podman image rm -f "$BASE_IMAGE" >/dev/null 2>&1 || true
+fi
+if podman image exists "$BASE_IMAGE"; then
+  echo "$BASE_IMAGE: in podman's storage"
+elif [ -s "$BASE_TAR" ]; then
+  echo "$BASE_IMAGE: imported from $BASE_TAR"
+  import_base "$BASE_TAR"
+else
+  MIRROR="$(debian_mirror)" || die "no Debian bookworm mirror in /etc/apt/sources.list.d/"
+  ROOTFS="$SCRATCH/rootfs"
+  echo "$BASE_IMAGE: debootstrap --variant=minbase bookworm (the apt sources' mirror)"
+  debootstrap --variant=minbase bookworm "$ROOTFS" "$MIRROR" >"$OUT/debootstrap.log" 2>&1 ||
+    { tail -20 "$OUT/debootstrap.log" >&2; die "debootstrap"; }
+  slim_rootfs "$ROOTFS"
+  mkdir -p "$CACHE"
+  tar --numeric-owner -C "$ROOTFS" -cf "$BASE_TAR.tmp" . && mv "$BASE_TAR.tmp" "$BASE_TAR"
+  rm -rf "$ROOTFS"
+  import_base "$BASE_TAR"
+fi
+podman run --rm "$BASE_IMAGE" sh -c 'grep -q "^12" /etc/debian_version' ||
+  die "the base image does not run"
+ok "base image $BASE_IMAGE ($(mb "$(image_size "$BASE_IMAGE")"))"
+phase_end
+
+# --- 3. lint -------------------------------------------------------------------------------
+phase_start "lint (lint_k8s.sh)"
+if tests/containers/lint_k8s.sh >"$OUT/lint.log" 2>&1; then ok "$(tail -1 "$OUT/lint.log")"
+else cat "$OUT/lint.log" >&2; fail "lint_k8s.sh"; fi
+phase_end
+
+# --- 4. build ------------------------------------------------------------------------------
+build() {  # TARGET IMAGE
+  podman build --pull=never --format docker --layers "${NO_CACHE[@]}" \
+    --ignorefile docker/Dockerfile.dockerignore -f docker/Dockerfile --target "$1" -t "$2" . \
+    >"$OUT/build-$1.log" 2>&1 || { tail -40 "$OUT/build-$1.log" >&2; die "podman build --target $1"; }
+  ok "built $2 ($(mb "$(image_size "$2")"))"
+}
+phase_start "build server image"
+build server "$SERVER_IMAGE"
+phase_end
+phase_start "build bridge image"
+build bridge "$BRIDGE_IMAGE"
+phase_end
+phase_start "build bridge-barn image"
+podman build --pull=never --format docker --layers --build-arg "BRIDGE_IMAGE=$BRIDGE_IMAGE" \
+  -f docker/bridge-barn.Dockerfile -t "$BARN_IMAGE" "$MIRAGE_BARN_DIR" >"$OUT/build-barn.log" 2>&1 ||
+  { tail -20 "$OUT/build-barn.log" >&2; die "podman build docker/bridge-barn.Dockerfile"; }
+ok "built $BARN_IMAGE"
+phase_end
+
+# --- 5. image checks -----------------------------------------------------------------------
+phase_start "image checks"
+for img in "$SERVER_IMAGE" "$BRIDGE_IMAGE"; do
+  compilers="$(podman run --rm --no-healthcheck --entrypoint sh "$img" -c \
+    'command -v c++ g++ gcc cc clang clang++ cpp ld as || echo none')"
+  [ "$compilers" = "none" ] && ok "$img: no compilers" || fail "$img: compilers: $compilers"
+  uid="$(podman run --rm --no-healthcheck --entrypoint id "$img" -u)"
+  [ "$uid" != "0" ] && ok "$img: runs as uid $uid" || fail "$img: runs as root"
+  notfound="$(podman run --rm --no-healthcheck --entrypoint sh "$img" -c 'ldd /usr/local/bin/* | grep "not found" || true')"
+  [ -z "$notfound" ] && ok "$img: every library found" || fail "$img: missing libraries: $notfound"
+done
+hc="$(podman image inspect --format '{{json .Config.Healthcheck}}' "$SERVER_IMAGE")"
+case "$hc" in *mirage*health*) ok "server image HEALTHCHECK: mirage health" ;;
+  *) fail "server image has no HEALTHCHECK ($hc)" ;; esac
+worlds="$(podman run --rm --entrypoint sh "$BARN_IMAGE" -c 'ls /data/barn/worlds | wc -l')"
+[ "$worlds" = "$(ls "$MIRAGE_BARN_DIR/worlds" | wc -l)" ] &&
+  ok "bridge-barn image holds the $worlds worlds" || fail "bridge-barn image: $worlds worlds"
+# The Kubernetes ConfigMap's server.textproto, as the server in the image reads it.
+awk '/^  server.textproto: \|/ { on = 1; next } on && /^    / { sub(/^    /, ""); print; next }
+     on && /^ *$/ { print ""; next } on { exit }' deploy/k8s/configmap.yaml >"$SCRATCH/k8s-server.textproto"
+chmod 644 "$SCRATCH/k8s-server.textproto"
+cid="$(podman run -d --no-healthcheck --read-only -v "$SCRATCH/k8s-server.textproto:/etc/mirage/server.textproto:ro" "$SERVER_IMAGE")"
+for _ in $(seq 50); do
+  podman logs "$cid" 2>/dev/null | grep -q "listening on" && break
+  podman ps -q --filter "id=$cid" | grep -q . || break
+  sleep 0.2
+done
+line="$(podman logs "$cid" 2>&1 | grep "listening on" || true)"
+podman rm -f "$cid" >/dev/null 2>&1 || true
+[[ "$line" == *"listening on 0.0.0.0:50051"* ]] && ok "deploy/k8s ConfigMap config: $line" ||
+  fail "the server did not start with deploy/k8s/configmap.yaml's config"
+phase_end
+
+# --- 6. the compose stack ------------------------------------------------------------------
+free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
+for i in 1 2 3; do
+  export "MIRAGE_GRPC_PORT_$i=$(free_port)" "MIRAGE_METRICS_PORT_$i=$(free_port)"
+done
+metrics_port() { local v="MIRAGE_METRICS_PORT_$1"; echo "${!v}"; }
+plan_count() {  # REPLICA: Plan RPCs answered OK, from its /metrics on 127.0.0.1
+  curl -sf --max-time 2 "http://127.0.0.1:$(metrics_port "$1")/metrics" |
+    awk '/^mirage_requests_total\{method="\/mirage.v1.Planner\/Plan".*code="OK"/ { n += $2 } END { print n + 0 }'
+}
+container() { echo "${PROJECT}_$1_1"; }
+
+phase_start "compose: 3 servers healthy"
+"${COMPOSE[@]}" down -v >/dev/null 2>&1 || true
+STACK_UP=1
+"${COMPOSE[@]}" up -d --no-build server-1 server-2 server-3 >"$OUT/compose-up.log" 2>&1 ||
+  { tail -30 "$OUT/compose-up.log" >&2; die "podman-compose up (servers)"; }
+# Compose healthchecks do not run on a schedule here (no systemd): run the check ourselves.
+for i in 1 2 3; do
+  healthy=0
+  for _ in $(seq 60); do
+    if podman healthcheck run "$(container "server-$i")" >/dev/null 2>&1; then healthy=1; break; fi
+    sleep 0.5
+  done
+  [ "$healthy" -eq 1 ] && ok "server-$i healthy (grpc.health.v1 via mirage health)" ||
+    die "server-$i not healthy: $(podman logs "$(container "server-$i")" 2>&1 | tail -5)"
+done
+for i in 1 2 3; do
+  ports="$(podman port "$(container "server-$i")")"
+  if echo "$ports" | grep -vq '127\.0\.0\.1'; then fail "server-$i publishes beyond 127.0.0.1: $ports"; fi
+  code="$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "http://127.0.0.1:$(metrics_port "$i")/healthz" || true)"
+  [ "$code" = 200 ] && ok "server-$i /healthz 200 on its 127.0.0.1 port" || fail "server-$i /healthz: $code"
+done
+phase_end
+
+phase_start "compose: drive, 1 of 3 killed"
+"${COMPOSE[@]}" up -d --no-build bridge >>"$OUT/compose-up.log" 2>&1 ||
+  { tail -30 "$OUT/compose-up.log" >&2; die "podman-compose up bridge"; }
+BRIDGE="$(container bridge)"
+for _ in $(seq 100); do
+  podman logs "$BRIDGE" 2>&1 | grep -q "driving the simulated robot" && break
+  sleep 0.1
+done
+sleep 4  # about a third of world 1's drive, in real time
+before=()
+for i in 1 2 3; do before[i]="$(plan_count "$i")"; done
+echo "Plan requests per replica after 4 s: ${before[1]} ${before[2]} ${before[3]}; killing server-2"
+podman kill --signal KILL "$(container server-2)" >/dev/null
+KILLED_AT=$(date +%s)
+if [ "${before[1]}" -gt 0 ] && [ "${before[2]}" -gt 0 ] && [ "${before[3]}" -gt 0 ]; then
+  ok "round-robin: every replica answered Plan requests (${before[1]}, ${before[2]}, ${before[3]})"
+else
+  fail "not every replica answered: ${before[*]}"
+fi
+rc="$(timeout 120 podman wait "$BRIDGE" || echo timeout)"
+podman logs "$BRIDGE" >"$OUT/bridge.log" 2>&1 || true
+outcome="$(grep -E "reached the goal|collided|timed out" "$OUT/bridge.log" | head -1 || true)"
+echo "bridge: exit $rc, $(( $(date +%s) - KILLED_AT )) s after the kill"
+sed -n '/BARN time/,/round trip/p' "$OUT/bridge.log" | sed 's/^/  /'
+[ "$rc" = 0 ] && [[ "$outcome" == *"reached the goal"* ]] &&
+  ok "the robot reached the goal with server-2 killed during the drive: $outcome" ||
+  fail "bridge exit $rc: ${outcome:-no outcome} (see $OUT/bridge.log)"
+after1="$(plan_count 1)"; after3="$(plan_count 3)"
+[ "$after1" -gt "${before[1]}" ] && [ "$after3" -gt "${before[3]}" ] &&
+  ok "server-1 and server-3 took the rest ($((after1 - before[1])) and $((after3 - before[3])) more)" ||
+  fail "the surviving replicas did not take over (server-1 $after1, server-3 $after3)"
+grep -E "safety stop|resumed" "$OUT/bridge.log" | head -4 | sed 's/^/  /' || true
+# SIGTERM as PID 1 of its container: the server drains and exits 0 (compose stop, k8s).
+podman stop -t 10 "$(container server-1)" >/dev/null
+code="$(podman inspect --format '{{.State.ExitCode}}' "$(container server-1)")"
+[ "$code" = 0 ] && ok "server-1 drained on SIGTERM and exited 0" || fail "server-1 exited $code on SIGTERM"
+# The run's trajectory and picture, from the bridge's volume.
+vol="$(podman volume inspect --format '{{.Mountpoint}}' "${PROJECT}_bridge-out" 2>/dev/null || true)"
+if [ -n "$vol" ] && [ -s "$vol/bridge.png" ] && [ -s "$vol/bridge.csv" ]; then
+  cp "$vol/bridge.png" "$vol/bridge.csv" "$OUT/"
+  ok "trajectory and picture written by the non-root bridge ($OUT/bridge.png)"
+else
+  fail "no trajectory/picture in the bridge-out volume"
+fi
+phase_end
