@@ -219,17 +219,17 @@ else cat "$OUT/lint.log" >&2; fail "lint_k8s.sh"; fi
 phase_end
 
 # --- 4. build ------------------------------------------------------------------------------
-build() {  # TARGET IMAGE
-  podman build --pull=never --format docker --layers "${NO_CACHE[@]}" \
+build() {  # TARGET IMAGE [--no-cache]
+  podman build --pull=never --format docker --layers "${@:3}" \
     --ignorefile docker/Dockerfile.dockerignore -f docker/Dockerfile --target "$1" -t "$2" . \
     >"$OUT/build-$1.log" 2>&1 || { tail -40 "$OUT/build-$1.log" >&2; die "podman build --target $1"; }
   ok "built $2 ($(mb "$(image_size "$2")"))"
 }
 phase_start "build server image"
-build server "$SERVER_IMAGE"
+build server "$SERVER_IMAGE" "${NO_CACHE[@]}"
 phase_end
 phase_start "build bridge image"
-build bridge "$BRIDGE_IMAGE"
+build bridge "$BRIDGE_IMAGE"  # reuses the build and runtime stages just made
 phase_end
 phase_start "build bridge-barn image"
 podman build --pull=never --format docker --layers --build-arg "BRIDGE_IMAGE=$BRIDGE_IMAGE" \
