@@ -52,6 +52,7 @@ BASE_IMAGE=docker.io/library/debian:bookworm-slim
 SERVER_IMAGE=localhost/mirage-server:latest
 BRIDGE_IMAGE=localhost/mirage-bridge:latest
 BARN_IMAGE=localhost/mirage-bridge-barn:latest
+BUILD_IMAGE=localhost/mirage-build:latest  # the build stage, kept as the layer cache
 PROJECT=mirage-ct
 COMPOSE=(podman-compose -p "$PROJECT" -f docker/compose.yaml)
 OUT="$ROOT/out/containers"
@@ -231,6 +232,12 @@ phase_end
 phase_start "build bridge image"
 build bridge "$BRIDGE_IMAGE"  # reuses the build and runtime stages just made
 phase_end
+# Tag the (cached) build stage, so that it is not dangling, and drop the dangling images of
+# earlier runs: each source change would otherwise leave a 700 MB build stage behind.
+podman build --pull=never --format docker --layers --ignorefile docker/Dockerfile.dockerignore \
+  -f docker/Dockerfile --target build -t "$BUILD_IMAGE" . >"$OUT/build-build.log" 2>&1 ||
+  { tail -20 "$OUT/build-build.log" >&2; die "podman build --target build"; }
+podman image prune -f >/dev/null 2>&1 || true
 phase_start "build bridge-barn image"
 podman build --pull=never --format docker --layers --build-arg "BRIDGE_IMAGE=$BRIDGE_IMAGE" \
   -f docker/bridge-barn.Dockerfile -t "$BARN_IMAGE" "$MIRAGE_BARN_DIR" >"$OUT/build-barn.log" 2>&1 ||
