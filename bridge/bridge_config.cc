@@ -7,18 +7,12 @@
 #include "mirage/config/v1/bridge.pb.h"
 #include "proto/convert/config_text.h"
 #include "proto/convert/planner_config.h"
+#include "server/logging.h"
 
 namespace mirage::bridge {
 namespace {
 
 namespace pb = ::mirage::config::v1;
-
-bool IsLogLevel(const std::string& level) {
-  for (const char* l : {"trace", "debug", "info", "warn", "error", "off"}) {
-    if (level == l) return true;
-  }
-  return false;
-}
 
 }  // namespace
 
@@ -48,7 +42,7 @@ absl::Status BridgeSettings::Validate() const {
                                    &ros.cmd_vel_topic, &ros.goal_reached_topic}) {
     if (topic->empty()) return absl::InvalidArgumentError("ros: a topic name is empty");
   }
-  if (!IsLogLevel(log_level)) {
+  if (!server::logging::IsLevelName(log_level)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "log.level '", log_level, "' is not one of trace, debug, info, warn, error, off"));
   }

@@ -104,11 +104,17 @@ std::string FormatEvent(Format format, absl::string_view message,
   return out;
 }
 
+bool IsLevelName(absl::string_view level) {
+  for (const char* l : {"trace", "debug", "info", "warn", "error", "off"}) {
+    if (level == l) return true;
+  }
+  return false;
+}
+
 absl::Status Setup(absl::string_view level, Format format) {
   const std::string l(level);
   const spdlog::level::level_enum spd = spdlog::level::from_str(l);
-  // from_str answers "off" for anything it does not know.
-  if (spd == spdlog::level::off && l != "off") {
+  if (!IsLevelName(level)) {
     return absl::InvalidArgumentError(
         absl::StrCat("log level '", level, "' is not one of trace, debug, info, warn, error, off"));
   }

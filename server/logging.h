@@ -41,6 +41,9 @@ class Field {
 
 enum class Level { kTrace, kDebug, kInfo, kWarn, kError, kOff };
 
+// True for trace, debug, info, warn, error and off: the levels Setup takes.
+bool IsLevelName(absl::string_view level);
+
 // Sets up the process's logger: 'level' is trace, debug, info, warn, error or off.
 // InvalidArgument for another level; the logger is unchanged then.
 absl::Status Setup(absl::string_view level, Format format);

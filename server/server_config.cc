@@ -7,18 +7,12 @@
 #include "mirage/config/v1/server.pb.h"
 #include "proto/convert/config_text.h"
 #include "proto/convert/planner_config.h"
+#include "server/logging.h"
 
 namespace mirage::server {
 namespace {
 
 namespace pb = ::mirage::config::v1;
-
-bool IsLogLevel(const std::string& level) {
-  for (const char* l : {"trace", "debug", "info", "warn", "error", "off"}) {
-    if (level == l) return true;
-  }
-  return false;
-}
 
 // "host:port" with a port in [0, 65535] (0: any free port).
 bool IsAddress(const std::string& address) {
@@ -80,7 +74,7 @@ absl::Status ServerSettings::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("metrics.address '", metrics_address, "' is not host:port"));
   }
-  if (!IsLogLevel(log_level)) {
+  if (!server::logging::IsLevelName(log_level)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "log.level '", log_level, "' is not one of trace, debug, info, warn, error, off"));
   }
