@@ -28,7 +28,7 @@ for policy in lfh-1.0 hlsd-1.0; do
       out="$("$BUILD/bridge/mirage-bridge" --world "$w" -p "$policy" $flag -s "127.0.0.1:$PORT" \
         --log-level warn || true)"
       total=$((total + 1))
-      echo "$out" | grep -q "reached the goal" && ok=$((ok + 1))
+      echo "$out" | grep "reached the goal" >/dev/null && ok=$((ok + 1))
       c=$(echo "$out" | sed -n 's/.* \([0-9]*\) cycles,.*/\1/p')
       cycles=$((cycles + c))
       p50s+=("$(echo "$out" | sed -n 's/.*requests: p50 \([0-9.]*\) ms.*/\1/p')")

@@ -128,7 +128,7 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 is_installed() {
-  dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"
+  dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep "install ok installed" >/dev/null
 }
 
 install_pytorch() {

@@ -39,8 +39,8 @@ for speed in 0.4 1.0; do
       echo "Rebuilt by \`scripts/build_models.sh $SEED\` on $(lscpu | sed -n 's/^Model name: *//p') ($(nproc) cores), $(date -u +%Y-%m-%d)."
       echo
       echo '```'
-      "$MIRAGE" inspect "$samples" | head -2
-      "$MIRAGE" inspect "$OUT/$name.model" | head -3
+      "$MIRAGE" inspect "$samples" | sed -n 1,2p
+      "$MIRAGE" inspect "$OUT/$name.model" | sed -n 1,3p
       echo '```'
       echo
       echo "| step | time |"

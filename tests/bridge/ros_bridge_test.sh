@@ -74,7 +74,7 @@ for _ in $(seq 1 200); do  # the bridge is up: subscribed, and its loop running
   sleep 0.1
 done
 grep -q "waiting for a goal" "$WORK/bridge.log" || fail "the bridge did not start waiting for a goal"
-rosnode list 2>/dev/null | grep -q "^/mirage_bridge$" || fail "no /mirage_bridge node"
+rosnode list 2>/dev/null | grep "^/mirage_bridge$" >/dev/null || fail "no /mirage_bridge node"
 
 # First a goal on the way (a point the robot passes on world 1, in the odometry frame = the
 # world frame here): the bridge drives there, reports it on goal_reached and holds the robot.
@@ -115,10 +115,10 @@ kill -KILL "$SERVER_PID"
 SERVER_PID=""
 sleep 0.5
 timeout 10 rostopic echo -n 1 /cmd_vel > "$WORK/cmd_stopped.txt" || fail "no cmd_vel after the kill"
-grep -A1 "linear:" "$WORK/cmd_stopped.txt" | grep -q "x: 0.0" ||
+grep -A1 "linear:" "$WORK/cmd_stopped.txt" | grep "x: 0.0" >/dev/null ||
   fail "cmd_vel after the server died: $(cat "$WORK/cmd_stopped.txt")"
 grep -q "safety stop" "$WORK/bridge.log" || fail "no safety stop logged"
-grep "safety stop" "$WORK/bridge.log" | grep -q "server" || fail "stop reason: $(grep 'safety stop' "$WORK/bridge.log")"
+grep "safety stop" "$WORK/bridge.log" | grep "server" >/dev/null || fail "stop reason: $(grep 'safety stop' "$WORK/bridge.log")"
 
 # SIGTERM stops the bridge cleanly.
 kill -TERM "$BRIDGE_PID"

@@ -24,14 +24,14 @@ PORT="$(sed -n 's/.*listening on 127.0.0.1:\([0-9]*\).*/\1/p' "$WORK/server.out"
 [ -n "$PORT" ] || fail "server did not start: $(cat "$WORK/server.out")"
 ADDR="127.0.0.1:$PORT"
 
-"$MIRAGE" hallucinate --help | grep -q -- "--server" || fail "--help does not document --server"
+"$MIRAGE" hallucinate --help | grep -- "--server" >/dev/null || fail "--help does not document --server"
 "$MIRAGE" collect --dataset d1.0 --duration 20 --seed 5 --out "$WORK/d1.run" > /dev/null
 
 # Both techniques side by side (the default with --server), to PNG and SVG.
 "$MIRAGE" hallucinate --server "$ADDR" --run "$WORK/d1.run" --record 120 --out "$WORK/both.png" \
   > "$WORK/png.txt" || fail "hallucinate --server to PNG failed"
 grep -q "2 panels" "$WORK/png.txt" || fail "PNG: $(cat "$WORK/png.txt")"
-head -c 8 "$WORK/both.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || fail "not a PNG"
+head -c 8 "$WORK/both.png" | od -An -tx1 | grep "89 50 4e 47 0d 0a 1a 0a" >/dev/null || fail "not a PNG"
 [ "$(stat -c %s "$WORK/both.png")" -gt 20000 ] || fail "the PNG is suspiciously small"
 "$MIRAGE" hallucinate --server "$ADDR" --run "$WORK/d1.run" --record 300 -t minimal --scans 5 \
   --seed 9 --out "$WORK/minimal.svg" > "$WORK/svg.txt" || fail "hallucinate --server to SVG failed"

@@ -115,7 +115,7 @@ SCRATCH="$(mktemp -d)"
 phase_start "install tools"
 missing=()
 for p in podman buildah podman-compose runc debootstrap curl; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep "install ok installed" >/dev/null || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "installing ${missing[*]}"
@@ -268,8 +268,8 @@ awk '/^  server.textproto: \|/ { on = 1; next } on && /^    / { sub(/^    /, "")
 chmod 644 "$SCRATCH/k8s-server.textproto"
 cid="$(podman run -d --no-healthcheck --read-only -v "$SCRATCH/k8s-server.textproto:/etc/mirage/server.textproto:ro" "$SERVER_IMAGE")"
 for _ in $(seq 50); do
-  podman logs "$cid" 2>/dev/null | grep -q "listening on" && break
-  podman ps -q --filter "id=$cid" | grep -q . || break
+  podman logs "$cid" 2>/dev/null | grep "listening on" >/dev/null && break
+  podman ps -q --filter "id=$cid" | grep . >/dev/null || break
   sleep 0.2
 done
 line="$(podman logs "$cid" 2>&1 | grep "listening on" || true)"
@@ -318,7 +318,7 @@ phase_start "compose: drive, 1 of 3 killed"
   { tail -30 "$OUT/compose-up.log" >&2; die "podman-compose up bridge"; }
 BRIDGE="$(container bridge)"
 for _ in $(seq 100); do
-  podman logs "$BRIDGE" 2>&1 | grep -q "driving the simulated robot" && break
+  podman logs "$BRIDGE" 2>&1 | grep "driving the simulated robot" >/dev/null && break
   sleep 0.1
 done
 sleep 4  # about a third of world 1's drive, in real time
