@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "client/service/channel.h"
 #include "core/common/atomic_file.h"
 #include "mirage/config/v1/bridge.pb.h"
 #include "proto/convert/config_text.h"
@@ -33,6 +34,11 @@ absl::Status BridgeSettings::Validate() const {
   }
   if (link.channel.cert_file.empty() != link.channel.key_file.empty()) {
     return absl::InvalidArgumentError("servers: tls_cert_file and tls_key_file go together");
+  }
+  if (!client::IsLoadBalancingPolicy(link.channel.load_balancing)) {
+    return absl::InvalidArgumentError(absl::StrCat("servers.load_balancing '",
+                                                   link.channel.load_balancing,
+                                                   "' is not round_robin or pick_first"));
   }
   if (!std::isfinite(ros.laser_mount.x) || !std::isfinite(ros.laser_mount.y) ||
       !std::isfinite(ros.laser_mount.yaw)) {
@@ -76,6 +82,7 @@ absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(s, tls_cert_file, c.link.channel.cert_file);
   MIRAGE_APPLY(s, tls_key_file, c.link.channel.key_file);
   MIRAGE_APPLY(s, tls_server_name, c.link.channel.server_name);
+  MIRAGE_APPLY(s, load_balancing, c.link.channel.load_balancing);
 
   MIRAGE_APPLY(m.sim(), world, c.sim.world);
   MIRAGE_APPLY(m.sim(), walls, c.sim.walls);

@@ -45,21 +45,30 @@ COPY client/ client/
 COPY bridge/ bridge/
 
 ARG MIRAGE_ARCH=x86-64-v3
+ARG MIRAGE_WERROR=OFF
 ARG JOBS=2
-ENV CCACHE_DIR=/root/.cache/ccache
+# ccache keeps its files in the cache mount below. A build can point CCACHE_DIR at another
+# cache instead (a bind mount: the container test passes the CI build's own, so that CI
+# compiles each file once). The base dir (paths relative to /src) and the content check of
+# the compiler make hits independent of where a tree is checked out and of file dates; the
+# build folder sits two levels under the tree, as the presets' build/NAME folders do.
+ARG CCACHE_DIR=/root/.cache/ccache
+ENV CCACHE_BASEDIR=/src CCACHE_COMPILERCHECK=content
 RUN --mount=type=cache,target=/root/.cache/ccache \
-    cmake -S . -B /build -G Ninja \
+    cmake -S . -B build/image -G Ninja \
       -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
       -DMIRAGE_ARCH=${MIRAGE_ARCH} \
+      -DMIRAGE_WERROR=${MIRAGE_WERROR} \
       -DMIRAGE_WITH_ROS=OFF \
       -DMIRAGE_BUILD_TESTS=OFF \
       -DMIRAGE_BUILD_BENCHMARKS=OFF \
- && cmake --build /build -j "${JOBS}" --target mirage-server mirage-bridge mirage \
+ && cmake --build build/image -j "${JOBS}" --target mirage-server mirage-bridge mirage \
  && mkdir -p /out \
- && cp /build/server/mirage-server /build/bridge/mirage-bridge /build/client/mirage /out/ \
+ && cp build/image/server/mirage-server build/image/bridge/mirage-bridge build/image/client/mirage /out/ \
  && strip --strip-unneeded /out/* \
- && (ccache --show-stats || true)
+ && (ccache --show-stats || true) \
+ && rm -rf build/image
 
 # ---------------------------------------------------------------------------------------------
 FROM ${DEBIAN_IMAGE} AS runtime

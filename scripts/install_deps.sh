@@ -9,28 +9,43 @@ PACKAGES=(
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc grpc-proto
   libcairo2-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format openssl bc
+  clang-format openssl bc ccache curl
   python3 python3-grpcio python3-protobuf
   # ROS 1: the bridge's ROS backend and mirage-ros-sim; roscore and rostopic for their test
   ros-core libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
 )
+# The container test (tests/containers/containers_test.sh, ../shared/CONTAINERS.md): podman and
+# compose, and debootstrap for the base image; yamllint for the manifests. Installed with their
+# recommended packages: podman needs netavark, aardvark-dns (compose's service names),
+# slirp4netns, fuse-overlayfs and catatonit from them.
+CONTAINER_PACKAGES=(podman buildah podman-compose runc debootstrap yamllint)
 
-missing=()
-for p in "${PACKAGES[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep "install ok installed" >/dev/null; then
-    missing+=("$p")
-  fi
-done
+missing_of() {  # PACKAGE...: those not installed
+  local p
+  for p in "$@"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep "install ok installed" >/dev/null; then
+      echo "$p"
+    fi
+  done
+}
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install_deps: all ${#PACKAGES[@]} packages present"
+mapfile -t missing < <(missing_of "${PACKAGES[@]}")
+mapfile -t missing_containers < <(missing_of "${CONTAINER_PACKAGES[@]}")
+total=$(( ${#PACKAGES[@]} + ${#CONTAINER_PACKAGES[@]} ))
+if [ ${#missing[@]} -eq 0 ] && [ ${#missing_containers[@]} -eq 0 ]; then
+  echo "install_deps: all $total packages present"
   exit 0
 fi
 
-echo "install_deps: installing ${missing[*]}"
+echo "install_deps: installing $(echo "${missing[*]} ${missing_containers[*]}" | xargs)"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+if [ ${#missing_containers[@]} -gt 0 ]; then
+  $SUDO apt-get install -y -qq "${missing_containers[@]}"
+fi

@@ -97,11 +97,12 @@ target_compile_definitions(hallucinate_end_to_end_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(hallucinate_end_to_end_test mirage-server)
 
-# The server's config, logging, reload/admin, deadlines and TLS.
+# The server's config, logging, reload/admin, deadlines, TLS, metrics, and client-side load
+# balancing over two servers.
 mirage_test(server_config_test server/server_config_test.cc DEPS mirage::server_lib)
 mirage_test(logging_test server/logging_test.cc DEPS mirage::logging)
 foreach(t server_admin_end_to_end_test tls_end_to_end_test
-         metrics_end_to_end_test)
+         metrics_end_to_end_test load_balancing_end_to_end_test)
   mirage_test(${t} server/${t}.cc DEPS mirage::grpc_api mirage::grpc_health mirage::service_client)
   target_compile_definitions(${t} PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
   add_dependencies(${t} mirage-server)

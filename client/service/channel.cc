@@ -29,10 +29,18 @@ absl::StatusOr<std::string> ReadPem(const std::string& path, const char* what) {
 
 }  // namespace
 
+bool IsLoadBalancingPolicy(absl::string_view name) {
+  return name == "round_robin" || name == "pick_first";
+}
+
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelOptions& options,
                                                            int channel_id) {
   if (options.cert_file.empty() != options.key_file.empty()) {
     return absl::InvalidArgumentError("a client certificate and its key go together");
+  }
+  if (!IsLoadBalancingPolicy(options.load_balancing)) {
+    return absl::InvalidArgumentError(absl::StrCat("load balancing '", options.load_balancing,
+                                                   "' is not round_robin or pick_first"));
   }
   std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
   if (options.uses_tls()) {
@@ -54,6 +62,7 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelOptions&
   }
   grpc::ChannelArguments args;
   if (channel_id > 0) args.SetInt("grpc.channel_id", channel_id);
+  args.SetLoadBalancingPolicyName(options.load_balancing);
   if (!options.server_name.empty()) {
     args.SetString(GRPC_SSL_TARGET_NAME_OVERRIDE_ARG, options.server_name);
   }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 
 namespace mirage::client {
 
@@ -22,13 +23,22 @@ struct ChannelOptions {
   // HTTP/2 keepalive ping interval, seconds; 0: none. The server permits pings every 5 s.
   double keepalive_s = 10.0;
   int max_message_bytes = 4 << 20;
+  // gRPC load-balancing policy over the addresses the target resolves to: "round_robin" (each
+  // call to the next ready address, so a DNS name with many A records - a Kubernetes headless
+  // Service - or an "ipv4:A,B" list spreads per call) or "pick_first" (gRPC's own default: one
+  // address per channel until it fails). A target with one address behaves the same in both.
+  std::string load_balancing = "round_robin";
 
   bool uses_tls() const { return tls || !ca_file.empty() || !cert_file.empty(); }
 };
 
+// "round_robin" or "pick_first": the policies ChannelOptions::load_balancing takes.
+bool IsLoadBalancingPolicy(absl::string_view name);
+
 // A channel for 'options' (connecting lazily). 'channel_id' > 0 gives a channel of its own
 // (its own TCP connection) even to the same target. InvalidArgument for a client certificate
-// without its key (or the reverse); FailedPrecondition naming a PEM file that cannot be read.
+// without its key (or the reverse) or an unknown load-balancing policy; FailedPrecondition naming a
+// PEM file that cannot be read.
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelOptions& options,
                                                            int channel_id = 0);
 

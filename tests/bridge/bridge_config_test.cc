@@ -50,7 +50,13 @@ TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
       R"pb(
         rate_hz: 10
         policy: "hlsd-1.0-safety"
-        servers { address: "a:1" address: "b:2" stream: true tls_ca_file: "ca.crt" }
+        servers {
+          address: "a:1"
+          address: "b:2"
+          stream: true
+          tls_ca_file: "ca.crt"
+          load_balancing: "pick_first"
+        }
         limits { v_max: 1.0 }
         navigation { goal_tolerance: 0.5 }
         sim { world: "w.txt" real_time: true seed: 7 }
@@ -65,6 +71,7 @@ TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
   EXPECT_EQ(s->link.servers, (std::vector<std::string>{"a:1", "b:2"}));
   EXPECT_TRUE(s->link.stream);
   EXPECT_EQ(s->link.channel.ca_file, "ca.crt");
+  EXPECT_EQ(s->link.channel.load_balancing, "pick_first");
   EXPECT_EQ(s->loop.limits.v_max, 1.0);
   EXPECT_EQ(s->loop.limits.w_max, 3.14);  // untouched
   EXPECT_EQ(s->loop.navigator.goal_tolerance, 0.5);
@@ -108,6 +115,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadConfig{"servers { address: \"nohost\" }", "host:port"},
                       BadConfig{"servers { backoff_initial_s: 0 }", "backoff"},
                       BadConfig{"servers { tls_cert_file: \"a\" }", "go together"},
+                      BadConfig{"servers { load_balancing: \"grpclb\" }", "round_robin"},
                       BadConfig{"navigation { goal_tolerance: -1 }", "navigation"},
                       BadConfig{"ros { scan_topic: \"\" }", "topic"},
                       BadConfig{"ros { laser_x: inf }", "mount"},

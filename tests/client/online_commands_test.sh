@@ -28,6 +28,17 @@ for p in dwa hlsd-0.4 hlsd-0.4-safety hlsd-1.0 hlsd-1.0-safety lfh-0.4 lfh-1.0; 
   grep -q "^$p " "$WORK/policies.txt" || fail "policies does not list $p: $(cat "$WORK/policies.txt")"
 done
 grep -q "crc" "$WORK/policies.txt" || fail "policies shows no model versions"
+# A gRPC target with several addresses (as a headless Service's DNS name resolves), under both
+# load-balancing policies; an unknown policy is refused before anything is sent.
+for lb in round_robin pick_first; do
+  "$MIRAGE" policies --server "ipv4:127.0.0.1:$PORT,127.0.0.1:$PORT" --load-balancing "$lb" \
+    > "$WORK/policies-$lb.txt" || fail "policies --load-balancing $lb"
+  cmp -s "$WORK/policies.txt" "$WORK/policies-$lb.txt" || fail "policies differ under $lb"
+done
+if "$MIRAGE" policies --server "127.0.0.1:$PORT" --load-balancing grpclb 2> "$WORK/err.txt"; then
+  fail "--load-balancing grpclb was accepted"
+fi
+grep -q "round_robin" "$WORK/err.txt" || fail "--load-balancing error: $(cat "$WORK/err.txt")"
 
 # health: the server and each policy SERVING; an unknown policy is not (exit 1).
 [ "$("$MIRAGE" health --server "127.0.0.1:$PORT")" = "SERVING" ] || fail "server not SERVING"

@@ -16,10 +16,15 @@
 #  7. tears everything down (also on failure) and prints the durations and the image sizes.
 # Ends with "containers_test: N passed, N failed"; exits non-zero on any failure.
 #
-# Usage: tests/containers/containers_test.sh [--fresh-base] [--no-cache] [--keep]
-#   --fresh-base  debootstrap the base image again even when one is cached
-#   --no-cache    build the images without podman's layer cache (ccache stays)
-#   --keep        leave the compose stack running (then: podman-compose -p mirage-ct down -v)
+# Usage: tests/containers/containers_test.sh [--host-build DIR] [--fresh-base] [--no-cache] [--keep]
+#   --host-build DIR  compile the images' binaries with the options of the host build DIR
+#                     (its MIRAGE_ARCH and MIRAGE_WERROR) and with its ccache: after a build
+#                     with the ci preset (ccache, base dir = the tree), every compile of the
+#                     image build is a cache hit. scripts/test.sh passes build/ci. The images
+#                     are then for this machine's CPU (MIRAGE_ARCH=native), not x86-64-v3.
+#   --fresh-base      debootstrap the base image again even when one is cached
+#   --no-cache        build the images without podman's layer cache (ccache stays)
+#   --keep            leave the compose stack running (then: podman-compose -p mirage-ct down -v)
 # Environment:
 #   MIRAGE_CONTAINERS_CACHE  cache folder (default /var/cache/mirage-containers)
 #   MIRAGE_BARN_DIR          the BARN folder (default $MIRAGE_SHARED_DIR/barn, else ../shared/barn)
@@ -31,12 +36,17 @@ ROOT="$PWD"
 FRESH_BASE=0
 NO_CACHE=()
 KEEP=0
-for arg in "$@"; do
+HOST_BUILD=""
+while [ $# -gt 0 ]; do
+  arg="$1"; shift
   case "$arg" in
+    --host-build)
+      [ $# -gt 0 ] || { echo "containers_test: --host-build needs a folder" >&2; exit 2; }
+      HOST_BUILD="$1"; shift ;;
     --fresh-base) FRESH_BASE=1 ;;
     --no-cache) NO_CACHE=(--no-cache) ;;
     --keep) KEEP=1 ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
     *) echo "containers_test: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -121,7 +131,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "installing ${missing[*]}"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >"$OUT/apt.log" 2>&1 ||
+  # With recommends: podman's networking (netavark, aardvark-dns), slirp4netns, fuse-overlayfs.
+  apt-get install -y -qq "${missing[@]}" >"$OUT/apt.log" 2>&1 ||
     { tail -20 "$OUT/apt.log" >&2; die "apt-get install ${missing[*]}"; }
 fi
 [ -d "$MIRAGE_BARN_DIR/worlds" ] || die "no BARN worlds in $MIRAGE_BARN_DIR (set MIRAGE_BARN_DIR)"
@@ -220,22 +231,49 @@ else cat "$OUT/lint.log" >&2; fail "lint_k8s.sh"; fi
 phase_end
 
 # --- 4. build ------------------------------------------------------------------------------
+BUILD_ARGS=()
+CCACHE_HOST=""
+if [ -n "$HOST_BUILD" ]; then
+  cache_file="$HOST_BUILD/CMakeCache.txt"
+  [ -f "$cache_file" ] || die "--host-build $HOST_BUILD: no CMakeCache.txt"
+  cache_var() { sed -n "s/^$1:[A-Z]*=//p" "$cache_file"; }
+  BUILD_ARGS+=(--build-arg "MIRAGE_ARCH=$(cache_var MIRAGE_ARCH)"
+               --build-arg "MIRAGE_WERROR=$(cache_var MIRAGE_WERROR)")
+  if [ "$(cache_var CMAKE_CXX_COMPILER_LAUNCHER)" = ccache ] && command -v ccache >/dev/null; then
+    CCACHE_HOST="${CCACHE_DIR:-$(ccache -k cache_dir)}"
+    mkdir -p "$CCACHE_HOST"
+    BUILD_ARGS+=(--build-arg CCACHE_DIR=/ccache-host --volume "$CCACHE_HOST:/ccache-host")
+  fi
+  echo "compiling as $HOST_BUILD: ${BUILD_ARGS[*]}"
+fi
+ccache_count() {  # FIELD...: their sum in the host ccache's statistics
+  CCACHE_DIR="$CCACHE_HOST" ccache --print-stats 2>/dev/null |
+    awk -v want=" $* " 'index(want, " " $1 " ") { n += $2 } END { print n + 0 }'
+}
 build() {  # TARGET IMAGE [--no-cache]
-  podman build --pull=never --format docker --layers "${@:3}" \
+  podman build --pull=never --format docker --layers "${BUILD_ARGS[@]}" "${@:3}" \
     --ignorefile docker/Dockerfile.dockerignore -f docker/Dockerfile --target "$1" -t "$2" . \
     >"$OUT/build-$1.log" 2>&1 || { tail -40 "$OUT/build-$1.log" >&2; die "podman build --target $1"; }
   ok "built $2 ($(mb "$(image_size "$2")"))"
 }
 phase_start "build server image"
+if [ -n "$CCACHE_HOST" ]; then
+  hits0=$(ccache_count direct_cache_hit preprocessed_cache_hit); misses0=$(ccache_count cache_miss)
+fi
 build server "$SERVER_IMAGE" "${NO_CACHE[@]}"
+if [ -n "$CCACHE_HOST" ]; then
+  hits=$(( $(ccache_count direct_cache_hit preprocessed_cache_hit) - hits0 ))
+  misses=$(( $(ccache_count cache_miss) - misses0 ))
+  echo "the image's compile: $hits files from $HOST_BUILD's ccache, $misses compiled"
+fi
 phase_end
 phase_start "build bridge image"
 build bridge "$BRIDGE_IMAGE"  # reuses the build and runtime stages just made
 phase_end
 # Tag the (cached) build stage, so that it is not dangling, and drop the dangling images of
 # earlier runs: each source change would otherwise leave a 700 MB build stage behind.
-podman build --pull=never --format docker --layers --ignorefile docker/Dockerfile.dockerignore \
-  -f docker/Dockerfile --target build -t "$BUILD_IMAGE" . >"$OUT/build-build.log" 2>&1 ||
+podman build --pull=never --format docker --layers "${BUILD_ARGS[@]}" \
+  --ignorefile docker/Dockerfile.dockerignore -f docker/Dockerfile --target build -t "$BUILD_IMAGE" . >"$OUT/build-build.log" 2>&1 ||
   { tail -20 "$OUT/build-build.log" >&2; die "podman build --target build"; }
 podman image prune -f >/dev/null 2>&1 || true
 phase_start "build bridge-barn image"
@@ -307,7 +345,7 @@ for i in 1 2 3; do
 done
 for i in 1 2 3; do
   ports="$(podman port "$(container "server-$i")")"
-  if echo "$ports" | grep -vq '127\.0\.0\.1'; then fail "server-$i publishes beyond 127.0.0.1: $ports"; fi
+  if echo "$ports" | grep -v '127\.0\.0\.1' >/dev/null; then fail "server-$i publishes beyond 127.0.0.1: $ports"; fi
   code="$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "http://127.0.0.1:$(metrics_port "$i")/healthz" || true)"
   [ "$code" = 200 ] && ok "server-$i /healthz 200 on its 127.0.0.1 port" || fail "server-$i /healthz: $code"
 done

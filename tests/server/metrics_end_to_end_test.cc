@@ -1,46 +1,22 @@
 // End-to-end: a real mirage-server process with metrics on, scraped over HTTP like Prometheus
 // does, after real calls through the client library.
-#include <arpa/inet.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <fstream>
 #include <string>
 
 #include "client/service/planner_client.h"
 #include "mirage/v1/admin_service.grpc.pb.h"
+#include "tests/support/http_get.h"
 #include "tests/support/server_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace mirage {
 namespace {
 
-// GET 'path' from 127.0.0.1:'port'; the whole response (status line, headers, body).
-std::string HttpGet(int port, const std::string& path) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string response;
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0) {
-    const std::string request = "GET " + path + " HTTP/1.1\r\nHost: localhost\r\n\r\n";
-    if (send(fd, request.data(), request.size(), MSG_NOSIGNAL) ==
-        static_cast<ssize_t>(request.size())) {
-      char buffer[4096];
-      ssize_t n = 0;
-      while ((n = recv(fd, buffer, sizeof(buffer), 0)) > 0) {
-        response.append(buffer, static_cast<size_t>(n));
-      }
-    }
-  }
-  close(fd);
-  return response;
-}
+using testing::HttpGet;
 
 class MetricsEndToEndTest : public ::testing::Test {
  protected:

@@ -34,15 +34,15 @@ spec:
         - name: mirage-bridge
           image: mirage-bridge-barn:0.1.0
           imagePullPolicy: IfNotPresent
-          # The bridge opens one channel per --server address and balances over them itself.
-          # Its channels pick the first address a name resolves to, so one name - headless or
-          # not - means one pod per connection; list several names (StatefulSet pods, or
-          # several Services) for per-request round-robin across pods.
+          # The headless Service resolves to every ready pod; the bridge's channel balances
+          # over them per request (gRPC round_robin, servers.load_balancing) and drops a pod
+          # that goes away. The ClusterIP Service (mirage-server:50051) would pin the robot to
+          # one pod per connection (kube-proxy balances connections, not calls).
           args:
             - --robot=sim
             - --world=1
             - --policy=lfh-1.0
-            - --server=mirage-server:50051
+            - --server=dns:///mirage-server-headless:50051
             - --real-time
           resources:
             requests:
