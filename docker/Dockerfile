@@ -52,8 +52,9 @@ ARG JOBS=2
 # compiles each file once). The base dir (paths relative to /src) and the content check of
 # the compiler make hits independent of where a tree is checked out and of file dates; the
 # build folder sits two levels under the tree, as the presets' build/NAME folders do.
+# ccache also hashes the locale (LANG, LC_*): the ci preset sets the same.
 ARG CCACHE_DIR=/root/.cache/ccache
-ENV CCACHE_BASEDIR=/src CCACHE_COMPILERCHECK=content
+ENV CCACHE_BASEDIR=/src CCACHE_COMPILERCHECK=content LANG=C.UTF-8
 RUN --mount=type=cache,target=/root/.cache/ccache \
     cmake -S . -B build/image -G Ninja \
       -DCMAKE_BUILD_TYPE=Release \

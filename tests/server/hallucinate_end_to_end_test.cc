@@ -171,8 +171,18 @@ TEST_F(HallucinateEndToEndTest, AnExpiredDeadlineLeavesTheServerServing) {
   v1::HallucinateResponse response;
   const grpc::Status s = Call(request, &response, std::chrono::milliseconds(5));
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
+  // The server notices the expiry between two configurations; until then the abandoned call
+  // still holds the one Hallucinate slot and others are told to retry (RESOURCE_EXHAUSTED), as
+  // a client would, briefly.
   request.set_max_configurations(2);
-  EXPECT_TRUE(Call(request, &response).ok());
+  grpc::Status next;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    response.Clear();
+    next = Call(request, &response);
+    if (next.error_code() != grpc::StatusCode::RESOURCE_EXHAUSTED) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(next.ok()) << next.error_message();
   EXPECT_EQ(response.configurations_size(), 2);
 }
 
