@@ -21,6 +21,22 @@ if(MIRAGE_ARCH)
   add_compile_options(-march=${MIRAGE_ARCH})
 endif()
 
+# Sanitizers for every target (the sanitize preset: address,undefined), and libFuzzer's
+# coverage instrumentation with the fuzz harnesses linked against libFuzzer (clang only).
+set(MIRAGE_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+option(MIRAGE_FUZZ "Instrument for libFuzzer and link the fuzz harnesses with it (clang)" OFF)
+if(MIRAGE_SANITIZE)
+  add_compile_options(-fsanitize=${MIRAGE_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MIRAGE_SANITIZE})
+endif()
+if(MIRAGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MIRAGE_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(MirageWarnings)
 
@@ -44,6 +60,7 @@ if(MIRAGE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)  # after enable_testing(): it registers the harnesses' corpus tests
 if(MIRAGE_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)

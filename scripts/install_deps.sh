@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package Mirage needs to build, test and benchmark.
+# Installs every Debian 12 package Mirage needs to build, test and benchmark (clang and its
+# sanitizer and libFuzzer runtimes: the sanitize preset and the fuzzers).
 # Idempotent: a no-op (no apt-get call at all) when everything is already installed.
 set -euo pipefail
 
@@ -10,6 +11,7 @@ PACKAGES=(
   libcairo2-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format openssl bc ccache curl
+  clang libclang-rt-14-dev
   python3 python3-grpcio python3-protobuf
   # ROS 1: the bridge's ROS backend and mirage-ros-sim; roscore and rostopic for their test
   ros-core libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev

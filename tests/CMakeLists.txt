@@ -195,3 +195,7 @@ if(CLANG_FORMAT)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${CLANG_FORMAT}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# Reliability: kill -9 during model and data set writes leaves one complete version.
+mirage_test(kill_during_write_test reliability/kill_during_write_test.cc
+            DEPS mirage::proto_convert mirage::data mirage::nn)
