@@ -2,8 +2,9 @@
 // then the payload) and as a payload alone (past the checksums, where a corrupt or hostile file
 // that kept its checksums right would land). Properties:
 //  - a refusal is DATA_LOSS (truncated, corrupt) or INVALID_ARGUMENT (foreign, inconsistent);
-//  - a model that loads passes Model::Validate, gets a planner, and that planner's command for
-//    an open scan is finite.
+//  - a model that loads passes Model::Validate and gets a planner; for an open scan that planner
+//    answers a finite command, or INTERNAL when the network's output is not finite (weights
+//    that validate can overflow), never an inf or NaN command.
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -44,7 +45,12 @@ void CheckModel(absl::StatusOr<mirage::nn::Model> model) {
   input.scan.ranges.assign(static_cast<size_t>(input.scan.layout.beams), 5.0f);
   input.goal = {3.0, 0.0};
   absl::StatusOr<mirage::planning::PlanOutput> out = (*planner)->Plan(input);
-  FUZZ_CHECK(out.ok(), "a loaded model does not plan: %s", out.status().ToString().c_str());
+  if (!out.ok()) {
+    // Weights that validate can still overflow: the planner must refuse, not command inf.
+    FUZZ_CHECK(out.status().code() == absl::StatusCode::kInternal, "a loaded model: %s",
+               out.status().ToString().c_str());
+    return;
+  }
   FUZZ_CHECK(std::isfinite(out->cmd.v) && std::isfinite(out->cmd.w), "command (%g, %g)", out->cmd.v,
              out->cmd.w);
 }

@@ -100,8 +100,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
            out.ok() ? absl::StrCat("cmd ", out->cmd.v, " ", out->cmd.w).c_str()
                     : out.status().ToString().c_str());
   if (!out.ok()) {
-    FUZZ_CHECK(out.status().code() == absl::StatusCode::kInvalidArgument, "%s: %s", name.c_str(),
-               out.status().ToString().c_str());
+    // INTERNAL: the network's output was not finite for this (valid) input; refused, not sent.
+    FUZZ_CHECK(out.status().code() == absl::StatusCode::kInvalidArgument ||
+                   out.status().code() == absl::StatusCode::kInternal,
+               "%s: %s", name.c_str(), out.status().ToString().c_str());
     return 0;
   }
   FUZZ_CHECK(ValuesValid(request), "%s answered a request with invalid values", name.c_str());

@@ -11,7 +11,7 @@ PACKAGES=(
   libcairo2-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format openssl bc ccache curl
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev strace
   python3 python3-grpcio python3-protobuf
   # ROS 1: the bridge's ROS backend and mirage-ros-sim; roscore and rostopic for their test
   ros-core libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev

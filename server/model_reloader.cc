@@ -1,5 +1,7 @@
 #include "server/model_reloader.h"
 
+#include <malloc.h>
+
 #include <chrono>
 
 #include "absl/strings/str_cat.h"
@@ -25,7 +27,7 @@ void ModelReloader::ReportServing() { SetAll(*service_->registry(), true); }
 
 absl::StatusOr<ModelReloader::Result> ModelReloader::Reload() {
   std::lock_guard<std::mutex> lock(reload_mutex_);
-  const std::shared_ptr<const PolicyRegistry> old = service_->registry();
+  std::shared_ptr<const PolicyRegistry> old = service_->registry();
   logging::Info("reloading models", {{"generation", generation_.load()}});
   SetAll(*old, false);
   const auto t0 = std::chrono::steady_clock::now();
@@ -37,6 +39,7 @@ absl::StatusOr<ModelReloader::Result> ModelReloader::Reload() {
     logging::Warn("reload failed; the previous models keep serving",
                   {{"error", std::string(loaded.status().message())}, {"seconds", seconds}});
     if (observer_) observer_(false, *old);
+    malloc_trim(0);  // what the failed load allocated
     return absl::FailedPreconditionError(absl::StrCat(
         "reload failed, the previous models keep serving: ", loaded.status().message()));
   }
@@ -52,6 +55,11 @@ absl::StatusOr<ModelReloader::Result> ModelReloader::Reload() {
                                     {"policies", static_cast<int64_t>((*loaded)->Names().size())},
                                     {"seconds", seconds}});
   if (observer_) observer_(true, **loaded);
+  // The previous models (several MB of weights and predictors) are freed here unless a call in
+  // flight still holds them; hand the memory back to the system now rather than when glibc
+  // decides, so that reloads do not ratchet the server's resident size up (bench/soak.sh).
+  old.reset();
+  malloc_trim(0);
   return Result{*loaded, seconds, generation};
 }
 

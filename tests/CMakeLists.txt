@@ -199,3 +199,15 @@ endif()
 # Reliability: kill -9 during model and data set writes leaves one complete version.
 mirage_test(kill_during_write_test reliability/kill_during_write_test.cc
             DEPS mirage::proto_convert mirage::data mirage::nn)
+
+# Soak, short: full-rate PlanStream traffic for 20 s with reloads (one refused) in the middle;
+# no failed call, no memory growth (bench/soak.sh; BENCHMARKS.md has the 5-minute run). Alone,
+# so that its load does not disturb the timing tests.
+add_test(NAME soak_short COMMAND ${PROJECT_SOURCE_DIR}/bench/soak.sh ${PROJECT_BINARY_DIR} 20 16 4)
+set_tests_properties(soak_short PROPERTIES RUN_SERIAL ON TIMEOUT 120)
+
+# Security: the server opens no file a request names (strace of the real server).
+add_test(NAME no_request_files
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability/no_request_files_test.sh
+                 $<TARGET_FILE:mirage-server> $<TARGET_FILE:mirage> ${PROJECT_SOURCE_DIR})
+set_tests_properties(no_request_files PROPERTIES TIMEOUT 120)

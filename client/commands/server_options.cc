@@ -18,7 +18,7 @@ void AddServerOptions(CLI::App* cmd, ChannelOptions* o) {
       ->group("Server");
   cmd->add_option("--load-balancing", o->load_balancing,
                   "round_robin: each call to the next address the server's name resolves to "
-                  "(a headless Service, dns:///NAME:PORT, ipv4:A:P,B:P); pick_first: one")
+                  "(a headless Service, dns:///NAME:PORT, ipv4:A:P,B:P); pick_first: one per channel")
       ->check(CLI::IsMember({"round_robin", "pick_first"}))
       ->capture_default_str()
       ->group("Server");

@@ -71,6 +71,7 @@ absl::StatusOr<PlanOutput> HlsdPlanner::Plan(const PlanInput& input) const {
     ScanResampler(model_->encoding.lidar).Resample(input.scan, scratch.ranges.data());
     robot::Twist cmd = weights_.Predict(scratch.ranges.data(), out.diagnostics.local_goal,
                                         input.velocity, &scratch.predictor);
+    if (absl::Status s = CheckNetworkOutput(cmd, model_->name); !s.ok()) return s;
     double cap = config_.max_speed;
     if (input.max_speed > 0.0) cap = std::min(cap, input.max_speed);
     cmd.v = std::clamp(cmd.v, -cap, cap);

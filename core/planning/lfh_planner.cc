@@ -58,7 +58,13 @@ std::vector<geometry::Vec2> CorridorPath(const std::vector<geometry::Vec2>& ahea
   for (const geometry::Vec2& p : ahead) {
     if (p.Norm() > 0.5 * kPathSpacing) pts.push_back(p);
   }
-  pts = ResamplePath(pts, kPathSpacing);
+  // Only the first metres are used (the local goal, the turn look-ahead, the corridor); the
+  // smoothing window's length beyond them keeps their smoothed points exactly what the whole
+  // path gives. The cap bounds the work: a goal or path point kilometres away (finite, so
+  // valid) would otherwise be resampled into millions of points.
+  const double used = std::max({config.local_goal_distance, config.turn_lookahead,
+                                config.hallucination.plan.horizon_length_m});
+  pts = ResamplePath(pts, kPathSpacing, used + (config.smoothing_window + 2) * kPathSpacing + 1.0);
   if (config.smoothing_window > 0) {
     pts = SavitzkyGolay(pts, config.smoothing_window, config.smoothing_order);
     pts.front() = {0.0, 0.0};
@@ -180,6 +186,7 @@ absl::StatusOr<PlanOutput> LfhPlanner::Plan(const PlanInput& input) const {
     ScanResampler(model_->encoding.lidar).Resample(input.scan, ranges.data());
     policy = weights_.Predict(ranges.data(), local_goal, input.velocity, &scratch.predictor);
   }
+  if (absl::Status s = CheckNetworkOutput(policy, model_->name); !s.ok()) return s;
   double cap = config_.max_speed;
   if (input.max_speed > 0.0) cap = std::min(cap, input.max_speed);
   policy.v = std::clamp(policy.v * config_.speed_scale, -cap, cap);

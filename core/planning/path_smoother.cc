@@ -26,18 +26,22 @@ Eigen::MatrixXd HatMatrix(int window, int order) {
 
 }  // namespace
 
-std::vector<geometry::Vec2> ResamplePath(const std::vector<geometry::Vec2>& path, double spacing) {
+std::vector<geometry::Vec2> ResamplePath(const std::vector<geometry::Vec2>& path, double spacing,
+                                         double max_length) {
   if (path.size() < 2 || !(spacing > 0.0)) return path;
   std::vector<geometry::Vec2> out{path.front()};
   double carried = 0.0;  // arc length since the last output point
+  double arc = 0.0;      // arc length of the output so far
   for (size_t i = 1; i < path.size(); ++i) {
     const geometry::Vec2 a = path[i - 1];
     const geometry::Vec2 d = path[i] - a;
     const double len = d.Norm();
-    if (len <= 0.0) continue;
+    if (!(len > 0.0)) continue;
     double s = spacing - carried;
     while (s <= len) {
       out.push_back(a + d * (s / len));
+      arc += spacing;
+      if (arc > max_length) return out;
       s += spacing;
     }
     carried = len - (s - spacing);

@@ -65,4 +65,10 @@ absl::Status ValidatePlanInput(const PlanInput& input) {
   return absl::OkStatus();
 }
 
+absl::Status CheckNetworkOutput(const robot::Twist& cmd, const std::string& model) {
+  if (std::isfinite(cmd.v) && std::isfinite(cmd.w)) return absl::OkStatus();
+  return absl::InternalError(absl::StrCat("model ", model, " computed a non-finite command (",
+                                          cmd.v, ", ", cmd.w, ") for this input"));
+}
+
 }  // namespace mirage::planning

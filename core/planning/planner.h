@@ -77,6 +77,11 @@ struct PlannerInfo {
 // negative max_speed, or a path longer than 10000 points.
 absl::Status ValidatePlanInput(const PlanInput& input);
 
+// OK for a finite network output; otherwise Internal naming 'model': weights that validate
+// (finite) can still overflow to inf or NaN on some inputs, and such a command must never
+// reach a robot. The model planners check every prediction with it.
+absl::Status CheckNetworkOutput(const robot::Twist& cmd, const std::string& model);
+
 // A local planner: one command per control cycle. Implementations are immutable after
 // construction, so one instance may serve many threads at once.
 class Planner {

@@ -79,6 +79,18 @@ absl::StatusOr<data::RecordedRun> ToRun(const v1::HallucinateRequest& request) {
                                                " m of the origin"));
     }
     points[static_cast<size_t>(i)] = {p.x(), p.y(), p.yaw()};
+    // The step from the previous pose, as a speed: the same bound as commands' (found by
+    // fuzz/hallucinate_request_fuzzer: one pose 117 km off made a plan whose obstacles took
+    // seconds to build, past any deadline, in one configuration).
+    if (i > 0) {
+      const geometry::Pose2& a = points[static_cast<size_t>(i - 1)];
+      const double speed = std::hypot(p.x() - a.x, p.y() - a.y) / t.dt();
+      if (!(speed <= kMaxTrajectorySpeed)) {
+        return InvalidArgumentError(absl::StrCat("trajectory.poses[", i, "] is ", speed * t.dt(),
+                                                 " m from the previous pose in ", t.dt(),
+                                                 " s: faster than ", kMaxTrajectorySpeed, " m/s"));
+      }
+    }
   }
   std::vector<robot::Twist> velocities(static_cast<size_t>(t.velocities_size()));
   for (int i = 0; i < t.velocities_size(); ++i) {

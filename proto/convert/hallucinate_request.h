@@ -18,7 +18,7 @@ inline constexpr int kMaxTrajectoryPoses = 10000;        // poses, or commands
 inline constexpr double kMinTrajectoryDt = 1e-4;         // s
 inline constexpr double kMaxTrajectoryDt = 10.0;         // s
 inline constexpr double kMaxTrajectoryCoordinate = 1e6;  // m, |x| and |y| of a pose
-inline constexpr double kMaxTrajectorySpeed = 20.0;      // |v| m/s and |w| rad/s
+inline constexpr double kMaxTrajectorySpeed = 20.0;      // |v| m/s and |w| rad/s; pose steps / dt
 inline constexpr int kMaxHallucinateBeams = 4096;
 inline constexpr double kMaxHallucinateRange = 100.0;  // m, lidar.range_max
 

@@ -25,6 +25,27 @@ TEST(ResamplePathTest, PointsAreEvenlySpacedAlongTheArc) {
   }
 }
 
+// Found by fuzz/plan_request_fuzzer: a finite point a long way off (a goal 1e12 m away) made
+// the resampling produce one point per 5 cm of it, without end. The length cap bounds it, and
+// the points it keeps are the ones the whole path gives.
+TEST(ResamplePathTest, MaxLengthBoundsTheOutputAndKeepsItsPrefix) {
+  const std::vector<geometry::Vec2> path = {{0, 0}, {1, 0}, {1e12, 3e11}};
+  const std::vector<geometry::Vec2> capped = ResamplePath(path, 0.05, 4.0);
+  EXPECT_LE(capped.size(), static_cast<size_t>(4.0 / 0.05) + 2);
+  double arc = 0.0;
+  for (size_t i = 1; i < capped.size(); ++i) arc += (capped[i] - capped[i - 1]).Norm();
+  EXPECT_GE(arc, 4.0);
+  EXPECT_LE(arc, 4.0 + 0.05 + 1e-9);
+  const std::vector<geometry::Vec2> near = {{0, 0}, {1, 0}, {3, 2}};
+  const std::vector<geometry::Vec2> whole = ResamplePath(near, 0.05);
+  const std::vector<geometry::Vec2> prefix = ResamplePath(near, 0.05, 1.5);
+  ASSERT_LT(prefix.size(), whole.size());
+  for (size_t i = 0; i < prefix.size(); ++i) {
+    EXPECT_EQ(prefix[i].x, whole[i].x);
+    EXPECT_EQ(prefix[i].y, whole[i].y);
+  }
+}
+
 TEST(SavitzkyGolayTest, CubicsPassThroughUnchanged) {
   // A cubic is its own degree-3 least-squares fit in every window, ends included.
   std::vector<geometry::Vec2> path;
