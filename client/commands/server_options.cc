@@ -16,9 +16,10 @@ void AddServerOptions(CLI::App* cmd, ChannelOptions* o) {
   cmd->add_option("--tls-key", o->key_file, "PEM key of the client certificate")
       ->check(CLI::ExistingFile)
       ->group("Server");
-  cmd->add_option("--load-balancing", o->load_balancing,
-                  "round_robin: each call to the next address the server's name resolves to "
-                  "(a headless Service, dns:///NAME:PORT, ipv4:A:P,B:P); pick_first: one per channel")
+  cmd->add_option(
+         "--load-balancing", o->load_balancing,
+         "round_robin: each call to the next address the server's name resolves to "
+         "(a headless Service, dns:///NAME:PORT, ipv4:A:P,B:P); pick_first: one per channel")
       ->check(CLI::IsMember({"round_robin", "pick_first"}))
       ->capture_default_str()
       ->group("Server");
