@@ -12,6 +12,7 @@ endif()
 option(MIRAGE_WERROR "Treat compiler warnings as errors" OFF)
 option(MIRAGE_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(MIRAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(MIRAGE_BUILD_FUZZERS "Build the fuzz harnesses and their seed generator (fuzz/)" ON)
 # The CPU the binaries are built for. Eigen is header-only, so every translation unit must agree
 # on the vector width: the flag applies project-wide. "native" (default) uses all of the build
 # machine's instructions (AVX-512 on the project's machines: 3-4x faster training); pass
@@ -60,7 +61,9 @@ if(MIRAGE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-add_subdirectory(fuzz)  # after enable_testing(): it registers the harnesses' corpus tests
+if(MIRAGE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)  # after enable_testing(): it registers the harnesses' corpus tests
+endif()
 if(MIRAGE_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)

@@ -7,7 +7,7 @@
 # (podman: add --format docker so that the HEALTHCHECK is kept; OCI images have none.)
 # Stages:
 #   build    Debian's dev packages; compiles mirage-server, mirage-bridge and the mirage CLI
-#            (no ROS, no tests, no benchmarks; -march=x86-64-v3 so the binaries run on any
+#            (no ROS, tests, benchmarks or fuzzers; -march=x86-64-v3 so the binaries run on any
 #            AVX2 machine, not only the build machine).
 #   runtime  bookworm-slim + the runtime libraries only, a non-root user. Shared by both images,
 #            so its layer is stored once.
@@ -64,6 +64,7 @@ RUN --mount=type=cache,target=/root/.cache/ccache \
       -DMIRAGE_WITH_ROS=OFF \
       -DMIRAGE_BUILD_TESTS=OFF \
       -DMIRAGE_BUILD_BENCHMARKS=OFF \
+      -DMIRAGE_BUILD_FUZZERS=OFF \
  && cmake --build build/image -j "${JOBS}" --target mirage-server mirage-bridge mirage \
  && mkdir -p /out \
  && cp build/image/server/mirage-server build/image/bridge/mirage-bridge build/image/client/mirage /out/ \
