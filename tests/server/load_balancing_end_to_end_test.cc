@@ -11,6 +11,7 @@
 #include "client/service/channel.h"
 #include "client/service/planner_client.h"
 #include "tests/support/http_get.h"
+#include "tests/support/open_plan_request.h"
 #include "tests/support/server_process.h"
 #include "tests/support/temp_dir.h"
 
@@ -38,19 +39,7 @@ class LoadBalancingEndToEndTest : public ::testing::Test {
             ",127.0.0.1:" + std::to_string(servers_[1].port());
   }
 
-  static v1::PlanRequest Request() {
-    v1::PlanRequest r;
-    r.set_policy("hlsd-1.0");
-    v1::LaserScan* s = r.mutable_scan();
-    const float inc = static_cast<float>(2.0 * 2.35619449 / 719.0);
-    s->set_angle_min(-2.35619449f);
-    s->set_angle_increment(inc);
-    s->set_angle_max(-2.35619449f + 719.0f * inc);
-    s->set_range_max(30.0f);
-    for (int i = 0; i < 720; ++i) s->add_ranges(3.0f);
-    r.mutable_goal()->mutable_robot_frame()->set_x(4.0);
-    return r;
-  }
+  static v1::PlanRequest Request() { return testing::OpenPlanRequest("hlsd-1.0"); }
 
   // How many Plan calls server 'i' answered with OK, from its /metrics.
   int Answered(int i) const {

@@ -10,6 +10,7 @@
 #include "client/service/planner_client.h"
 #include "mirage/v1/admin_service.grpc.pb.h"
 #include "tests/support/http_get.h"
+#include "tests/support/open_plan_request.h"
 #include "tests/support/server_process.h"
 #include "tests/support/temp_dir.h"
 
@@ -36,17 +37,7 @@ class MetricsEndToEndTest : public ::testing::Test {
   }
 
   static v1::PlanRequest Request(const std::string& policy) {
-    v1::PlanRequest r;
-    r.set_policy(policy);
-    v1::LaserScan* s = r.mutable_scan();
-    const float inc = static_cast<float>(2.0 * 2.35619449 / 719.0);
-    s->set_angle_min(-2.35619449f);
-    s->set_angle_increment(inc);
-    s->set_angle_max(-2.35619449f + 719.0f * inc);
-    s->set_range_max(30.0f);
-    for (int i = 0; i < 720; ++i) s->add_ranges(3.0f);
-    r.mutable_goal()->mutable_robot_frame()->set_x(4.0);
-    return r;
+    return testing::OpenPlanRequest(policy);
   }
 
   testing::ScopedTestDir dir_;

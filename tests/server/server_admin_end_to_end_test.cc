@@ -17,6 +17,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "mirage/v1/admin_service.grpc.pb.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
+#include "tests/support/open_plan_request.h"
 #include "tests/support/server_process.h"
 #include "tests/support/temp_dir.h"
 
@@ -76,17 +77,7 @@ class ServerAdminTest : public ::testing::Test {
 
   // An open-field 720-beam request for 'policy'.
   static v1::PlanRequest Request(const std::string& policy) {
-    v1::PlanRequest r;
-    r.set_policy(policy);
-    v1::LaserScan* s = r.mutable_scan();
-    const float inc = static_cast<float>(2.0 * 2.35619449 / 719.0);
-    s->set_angle_min(-2.35619449f);
-    s->set_angle_increment(inc);
-    s->set_angle_max(-2.35619449f + 719.0f * inc);
-    s->set_range_max(30.0f);
-    for (int i = 0; i < 720; ++i) s->add_ranges(3.0f);
-    r.mutable_goal()->mutable_robot_frame()->set_x(4.0);
-    return r;
+    return testing::OpenPlanRequest(policy);
   }
 
   grpc::Status Plan(const std::string& policy, v1::PlanResponse* response) {
