@@ -54,6 +54,7 @@ class ByteReader {
   template <typename T>
   absl::Status GetArray(T* values, size_t count, absl::string_view what) {
     if (count > remaining() / sizeof(T)) return Overrun(what, count * sizeof(T));
+    if (count == 0) return absl::OkStatus();  // 'values' may be null then (an empty vector)
     std::memcpy(values, data_.data() + pos_, count * sizeof(T));
     pos_ += count * sizeof(T);
     return absl::OkStatus();

@@ -1,10 +1,11 @@
 // kill -9 in the middle of a model or data set write leaves the file that was there: a child
 // process rewrites a large model file (and a large sample set file) over and over with the
-// project's writers (the container writer under proto_convert::WriteModelFile, and
-// data::WriteSampleFile: a temporary file, fsync, rename), the parent SIGKILLs it at a random
-// moment, then reads the file back with the project's readers (every checksum checked) and requires
-// one of the two complete versions. The test also requires that some kills landed inside a write (a
-// temporary file was left), so that it cannot pass by killing only between writes.
+// project's writer (the container writer under proto_convert::WriteModelFile and
+// data::WriteSampleFile: a temporary file, fsync, rename, with the payloads those encode), the
+// parent SIGKILLs it at a random moment, then reads the file back with the project's readers (every
+// checksum checked) and requires one of the two complete versions. The test also requires that some
+// kills landed inside a write (a temporary file was left), so that it cannot pass by killing only
+// between writes.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -114,8 +115,13 @@ TEST(KillDuringWriteTest, ASampleSetFileIsAlwaysOneCompleteVersion) {
   const data::SampleSet b = testing::KnownFunctionSamples(12000, 720, 2);
   ASSERT_NE(a.ranges, b.ranges);
   ASSERT_TRUE(data::WriteSampleFile(path, a).ok());
+  // What WriteSampleFile writes, encoded once up front (as for the model above).
+  const std::string payload[2] = {data::EncodeSamplePayload(b), data::EncodeSamplePayload(a)};
   const int inside = KillDuringWrites(
-      path, [&](int k) { (void)data::WriteSampleFile(path, k % 2 == 0 ? b : a); },
+      path,
+      [&](int k) {
+        (void)data::WriteContainerFile(path, data::FileKind::kTrainingSamples, payload[k % 2]);
+      },
       [&] {
         absl::StatusOr<data::SampleSet> read = data::ReadSampleFile(path);
         ASSERT_TRUE(read.ok()) << read.status();
