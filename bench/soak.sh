@@ -99,10 +99,17 @@ warm=$(median 0.1 0.2)
 post=$(median 0.5 0.6)
 last=$(median 0.9 1.01)
 peak=$(cut -f2 "$WORK/rss.tsv" | sort -n | tail -1)
+# Under AddressSanitizer freed memory waits in its quarantine (up to 256 MB), so RSS says
+# nothing about leaks there (LeakSanitizer checks those at exit): report, do not judge.
+asan=0
+if grep -a -m1 "AddressSanitizer" "$BUILD/server/mirage-server" >/dev/null 2>&1; then asan=1; fi
+mem_check() {  # STATUS MESSAGE
+  if [ "$asan" -eq 1 ]; then echo "soak: info $2 (an ASan build: not judged)"; else check "$1" "$2"; fi
+}
 growth=$((last - post))
 limit=$(( post / 50 > 2048 ? post / 50 : 2048 ))
-check $(( growth <= limit ? 0 : 1 )) "no growth under load: RSS $((post / 1024)) MiB at 50-60%, $((last / 1024)) MiB at the end (${growth} KiB; limit $limit KiB)"
+mem_check $(( growth <= limit ? 0 : 1 )) "no growth under load: RSS $((post / 1024)) MiB at 50-60%, $((last / 1024)) MiB at the end (${growth} KiB; limit $limit KiB)"
 cost=$((post - warm))
-check $(( cost <= 16384 ? 0 : 1 )) "the reloads cost $((cost / 1024)) MiB once ($((warm / 1024)) MiB before them; limit 16 MiB); peak $((peak / 1024)) MiB"
+mem_check $(( cost <= 16384 ? 0 : 1 )) "the reloads cost $((cost / 1024)) MiB once ($((warm / 1024)) MiB before them; limit 16 MiB); peak $((peak / 1024)) MiB"
 echo "soak: $POLICY, $WORKERS streams on $CONNECTIONS connections, ${SECONDS_TOTAL} s: $qps Plan/s, p50 ${p50} us, p99 ${p99} us, max ${maxus} us"
 if [ "$fail" -eq 0 ]; then echo "soak: PASS"; else echo "soak: FAIL"; exit 1; fi
