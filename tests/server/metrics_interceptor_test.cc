@@ -140,7 +140,9 @@ TEST_F(MetricsInterceptorTest, UnaryCallsByPolicyAndCode) {
   // Each PlanResponse's compute_us, in seconds.
   EXPECT_EQ(Sample(text, "mirage_planner_compute_seconds_count{policy=\"fast\"}"), 3);
   EXPECT_NEAR(Sample(text, "mirage_planner_compute_seconds_sum{policy=\"fast\"}"), 369e-6, 1e-12);
-  EXPECT_EQ(Sample(text, absl::StrCat("mirage_in_flight_requests{method=\"", kPlan, "\"}")), 0);
+  // The in-flight gauge drops at the call's last hook, which can run just after the client has
+  // its answer (failed once in CI).
+  EXPECT_EQ(WaitFor(absl::StrCat("mirage_in_flight_requests{method=\"", kPlan, "\"}"), 0), 0);
   EXPECT_EQ(Sample(text, "mirage_streams_active"), 0);
 }
 
