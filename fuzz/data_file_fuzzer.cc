@@ -20,14 +20,8 @@ namespace {
 
 using mirage::data::FileKind;
 
-void CheckRefusal(const absl::Status& s) {
-  FUZZ_CHECK(
-      s.code() == absl::StatusCode::kDataLoss || s.code() == absl::StatusCode::kInvalidArgument,
-      "%s", s.ToString().c_str());
-}
-
 void CheckRun(const absl::StatusOr<mirage::data::RecordedRun>& run) {
-  if (!run.ok()) return CheckRefusal(run.status());
+  if (!run.ok()) return CheckFileRefusal(run.status());
   for (const auto& r : run->records) {
     FUZZ_CHECK(std::isfinite(r.t) && std::isfinite(r.pose.x) && std::isfinite(r.pose.y) &&
                    std::isfinite(r.pose.yaw),
@@ -36,7 +30,7 @@ void CheckRun(const absl::StatusOr<mirage::data::RecordedRun>& run) {
 }
 
 void CheckSamples(const absl::StatusOr<mirage::data::SampleSet>& set) {
-  if (!set.ok()) return CheckRefusal(set.status());
+  if (!set.ok()) return CheckFileRefusal(set.status());
   const absl::Status valid = mirage::data::ValidateSampleSet(*set);
   FUZZ_CHECK(valid.ok(), "a loaded sample set fails validation: %s", valid.ToString().c_str());
   const size_t n = set->size();
@@ -61,10 +55,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
   }
   absl::StatusOr<FileKind> kind = mirage::data::DetectContainerKind("fuzz.file", bytes);
-  if (!kind.ok()) return CheckRefusal(kind.status()), 0;
+  if (!kind.ok()) return CheckFileRefusal(kind.status()), 0;
   absl::StatusOr<absl::string_view> payload =
       mirage::data::DecodeContainer("fuzz.file", bytes, *kind);
-  if (!payload.ok()) return CheckRefusal(payload.status()), 0;
+  if (!payload.ok()) return CheckFileRefusal(payload.status()), 0;
   if (*kind == FileKind::kRecordedRun)
     CheckRun(mirage::data::DecodeRunPayload("fuzz.file", *payload));
   if (*kind == FileKind::kTrainingSamples) {

@@ -20,15 +20,9 @@ namespace {
 
 using mirage::data::FileKind;
 
-void CheckRefusal(const absl::Status& s) {
-  FUZZ_CHECK(
-      s.code() == absl::StatusCode::kDataLoss || s.code() == absl::StatusCode::kInvalidArgument,
-      "%s", s.ToString().c_str());
-}
-
 void CheckModel(absl::StatusOr<mirage::nn::Model> model) {
   if (!model.ok()) {
-    CheckRefusal(model.status());
+    CheckFileRefusal(model.status());
     return;
   }
   const absl::Status valid = model->Validate();
@@ -37,7 +31,7 @@ void CheckModel(absl::StatusOr<mirage::nn::Model> model) {
   absl::StatusOr<std::unique_ptr<mirage::planning::Planner>> planner =
       mirage::planning::MakeModelPlanner(shared, mirage::planning::PlannerConfig{});
   if (!planner.ok()) {
-    CheckRefusal(planner.status());
+    CheckFileRefusal(planner.status());
     return;
   }
   mirage::planning::PlanInput input;
@@ -64,7 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (payload.ok()) {
     CheckModel(mirage::proto_convert::DecodeModelPayload("fuzz.model", *payload));
   } else {
-    CheckRefusal(payload.status());
+    CheckFileRefusal(payload.status());
   }
   CheckModel(mirage::proto_convert::DecodeModelPayload("fuzz.payload", bytes));
   return 0;
