@@ -32,6 +32,10 @@ absl::Status BridgeSettings::Validate() const {
     return absl::InvalidArgumentError(
         "servers: need 0 < backoff_initial_s <= backoff_max_s (finite)");
   }
+  if (!(link.connect_timeout_s >= 0.0 && link.connect_timeout_s <= 600.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "servers.connect_timeout_s must be in [0, 600] (got ", link.connect_timeout_s, ")"));
+  }
   if (link.channel.cert_file.empty() != link.channel.key_file.empty()) {
     return absl::InvalidArgumentError("servers: tls_cert_file and tls_key_file go together");
   }
@@ -83,6 +87,7 @@ absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(s, tls_key_file, c.link.channel.key_file);
   MIRAGE_APPLY(s, tls_server_name, c.link.channel.server_name);
   MIRAGE_APPLY(s, load_balancing, c.link.channel.load_balancing);
+  MIRAGE_APPLY(s, connect_timeout_s, c.link.connect_timeout_s);
 
   MIRAGE_APPLY(m.sim(), world, c.sim.world);
   MIRAGE_APPLY(m.sim(), walls, c.sim.walls);

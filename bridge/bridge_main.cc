@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -60,6 +61,25 @@ std::string WorldPath(const std::string& world) {
 }
 
 std::atomic<bool> g_stop{false};
+
+// Before the robot is driven: the connections to the servers, so that the first cycle does not
+// pay for the handshakes. Unreachable servers are the control loop's to handle (it stops the
+// robot and retries), so the bridge starts anyway.
+void WaitForServers(const bridge::PlannerLinkOptions& options, bridge::PlannerLink* link) {
+  if (options.connect_timeout_s <= 0.0) return;
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::microseconds(static_cast<int64_t>(options.connect_timeout_s * 1e6));
+  const int connected = link->WaitForConnected(deadline);
+  const int total = static_cast<int>(options.servers.size());
+  if (connected == total) {
+    logging::Debug("connected to the planning servers", {{"servers", total}});
+  } else {
+    logging::Warn(
+        "not every planning server is reachable yet",
+        {{"connected", connected}, {"servers", total}, {"waited_s", options.connect_timeout_s}});
+  }
+}
 
 int RunSim(const bridge::BridgeSettings& s, const Flags& flags, bridge::PlannerLink* link) {
   const std::string world = WorldPath(s.sim.world);
@@ -174,6 +194,7 @@ int Run(const Flags& flags) {
     std::fprintf(stderr, "mirage-bridge: %s\n", std::string(link.status().message()).c_str());
     return 2;
   }
+  WaitForServers(s->link, link->get());
   if (flags.robot == "sim") return RunSim(*s, flags, link->get());
 #ifdef MIRAGE_HAVE_ROS
   if (flags.robot == "ros") return RunRos(*s, link->get());

@@ -68,6 +68,9 @@ class UnaryLink final : public PlannerLink {
     return last;
   }
 
+  int WaitForConnected(Clock::time_point deadline) override {
+    return replicas_->WaitForConnected(deadline);
+  }
   std::string last_server() const override { return last_server_; }
   PlannerLinkStats stats() const override { return replicas_->Stats(Clock::now()); }
 
@@ -138,6 +141,9 @@ class StreamLink final : public PlannerLink {
     return last;
   }
 
+  int WaitForConnected(Clock::time_point deadline) override {
+    return replicas_->WaitForConnected(deadline);
+  }
   std::string last_server() const override { return last_server_; }
   PlannerLinkStats stats() const override { return replicas_->Stats(Clock::now()); }
 

@@ -20,6 +20,7 @@ struct PlannerLinkOptions {
   bool stream = false;               // one PlanStream session per server instead of unary Plan
   double backoff_initial_s = 0.05;   // a server that failed is skipped this long, doubling...
   double backoff_max_s = 2.0;        // ...up to this, and retried when it has passed
+  double connect_timeout_s = 2.0;    // the bridge waits this long for the connections at start
 };
 
 // Counters of one replica since the link was made, for the bridge's log.
@@ -61,6 +62,11 @@ class PlannerLink {
   // replica's error). Never blocks past the deadline.
   virtual absl::StatusOr<v1::PlanResponse> Plan(const v1::PlanRequest& request,
                                                 std::chrono::steady_clock::time_point deadline) = 0;
+
+  // Waits until every replica's connection is up (TCP, HTTP/2 and TLS handshakes done) or the
+  // deadline has passed; the number of replicas connected. For the start, before the robot is
+  // driven: the first cycle then does not pay for the handshakes within its deadline.
+  virtual int WaitForConnected(std::chrono::steady_clock::time_point deadline) = 0;
 
   // The replica that answered the last successful Plan() ("" before any).
   virtual std::string last_server() const = 0;

@@ -110,6 +110,19 @@ v1::Planner::Stub* ReplicaSet::BeginAttempt(int i, Round* round, Clock::time_poi
   return replica.stub.get();
 }
 
+int ReplicaSet::WaitForConnected(Clock::time_point deadline) const {
+  // gRPC takes system_clock deadlines. One for all: the channels connect in parallel, so this
+  // waits for the slowest at most.
+  const auto until = std::chrono::system_clock::now() +
+                     std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                         std::max(deadline - Clock::now(), Clock::duration::zero()));
+  int connected = 0;
+  for (const Replica& replica : replicas_) {
+    if (replica.channel->WaitForConnected(until)) ++connected;
+  }
+  return connected;
+}
+
 void ReplicaSet::Answered(int i) {
   ++stats_.replicas[i].answered;
   replicas_[i].backoff_s = 0.0;

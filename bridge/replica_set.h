@@ -51,6 +51,9 @@ class ReplicaSet {
   // backoff (1 s growing to 120 s). Earlier (a last resort), the failed channel answers at once.
   v1::Planner::Stub* BeginAttempt(int i, Round* round, Clock::time_point now);
 
+  // Waits for every channel to be READY, until 'deadline'; how many are.
+  int WaitForConnected(Clock::time_point deadline) const;
+
   // 'i' answered: up again, backoff reset.
   void Answered(int i);
   // 'i' failed (UNAVAILABLE, no answer in time, stream lost): skipped for its backoff, which

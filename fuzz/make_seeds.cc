@@ -59,6 +59,7 @@ class RecordingLink final : public bridge::PlannerLink {
     proto_convert::ToPlanResponse(*out, planner->info().version, &response);
     return response;
   }
+  int WaitForConnected(std::chrono::steady_clock::time_point) override { return 1; }
   std::string last_server() const override { return "in-process"; }
   bridge::PlannerLinkStats stats() const override { return {}; }
 

@@ -56,6 +56,7 @@ TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
           stream: true
           tls_ca_file: "ca.crt"
           load_balancing: "pick_first"
+          connect_timeout_s: 0
         }
         limits { v_max: 1.0 }
         navigation { goal_tolerance: 0.5 }
@@ -72,6 +73,7 @@ TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
   EXPECT_TRUE(s->link.stream);
   EXPECT_EQ(s->link.channel.ca_file, "ca.crt");
   EXPECT_EQ(s->link.channel.load_balancing, "pick_first");
+  EXPECT_EQ(s->link.connect_timeout_s, 0.0);
   EXPECT_EQ(s->loop.limits.v_max, 1.0);
   EXPECT_EQ(s->loop.limits.w_max, 3.14);  // untouched
   EXPECT_EQ(s->loop.navigator.goal_tolerance, 0.5);
@@ -116,6 +118,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadConfig{"servers { backoff_initial_s: 0 }", "backoff"},
                       BadConfig{"servers { tls_cert_file: \"a\" }", "go together"},
                       BadConfig{"servers { load_balancing: \"grpclb\" }", "round_robin"},
+                      BadConfig{"servers { connect_timeout_s: -1 }", "connect_timeout_s"},
+                      BadConfig{"servers { connect_timeout_s: nan }", "connect_timeout_s"},
                       BadConfig{"navigation { goal_tolerance: -1 }", "navigation"},
                       BadConfig{"ros { scan_topic: \"\" }", "topic"},
                       BadConfig{"ros { laser_x: inf }", "mount"},

@@ -65,7 +65,10 @@ class BridgeEndToEndTest : public ::testing::Test {
     absl::StatusOr<std::unique_ptr<bridge::PlannerLink>> link =
         bridge::PlannerLink::Create(options);
     EXPECT_TRUE(link.ok()) << link.status();
-    return link.ok() ? *std::move(link) : nullptr;
+    if (!link.ok()) return nullptr;
+    // As mirage-bridge does before it drives (servers.connect_timeout_s).
+    (*link)->WaitForConnected(std::chrono::steady_clock::now() + std::chrono::seconds(2));
+    return *std::move(link);
   }
 
   static std::unique_ptr<bridge::SimRobot> Robot(int world, bool real_time,

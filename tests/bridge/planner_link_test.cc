@@ -17,6 +17,7 @@
 
 #include "mirage/v1/planner_service.grpc.pb.h"
 #include "proto/convert/plan_request.h"
+#include "tests/support/sanitizers.h"
 #include "tests/support/server_process.h"
 #include "tests/support/tcp_delay_proxy.h"
 
@@ -27,11 +28,7 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
 // Sanitized builds (the servers too) run several times slower: their clock is scaled.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kSlow = 4;
-#else
-constexpr int kSlow = 1;
-#endif
+constexpr int kSlow = testing::kSanitizerSlowdown;
 constexpr milliseconds kPeriod(50 * kSlow);    // the control loop at 20 Hz
 constexpr milliseconds kDeadline(50 * kSlow);  // each cycle's request
 constexpr milliseconds kLate(20 * kSlow);      // slack past a deadline: 2 cores shared with builds
@@ -268,6 +265,31 @@ TEST_P(PlannerLinkTest, AHungReplicaCostsAShareOfACycleNotTheCycle) {
       "slowest %.2f ms, %lld attempts on the hung one\n",
       Mode(), Failed(after), Ms(after[0].took), Ms(Slowest(after)),
       static_cast<long long>(link->stats().replicas[victim].attempts));
+}
+
+// The bridge's start (servers.connect_timeout_s): the reachable replicas are counted as soon as
+// they are connected; one where nothing listens costs the wait's deadline, not more.
+TEST_P(PlannerLinkTest, WaitForConnectedCountsTheReachableReplicasByItsDeadline) {
+  StartReplicas(3);
+  {
+    std::unique_ptr<bridge::PlannerLink> link = Link(Targets());
+    ASSERT_NE(link, nullptr);
+    const Clock::time_point t0 = Clock::now();
+    EXPECT_EQ(link->WaitForConnected(t0 + std::chrono::seconds(10)), 3);
+    EXPECT_LT(Clock::now() - t0, std::chrono::seconds(2)) << "returns once all are connected";
+    ASSERT_EQ(Failed(Run(link.get(), 3)), 0) << "the first cycles, within their deadlines";
+  }
+  EXPECT_EQ(servers_[1]->Stop(), 0);  // its port closed: nothing listens there
+  std::unique_ptr<bridge::PlannerLink> link = Link(Targets());
+  ASSERT_NE(link, nullptr);
+  const milliseconds wait(300 * kSlow);
+  const Clock::time_point t0 = Clock::now();
+  EXPECT_EQ(link->WaitForConnected(t0 + wait), 2);
+  const Clock::duration took = Clock::now() - t0;
+  EXPECT_GE(took, wait - milliseconds(5));
+  EXPECT_LE(took, wait + kLate);
+  std::printf("[measured] %s, connect with 1 of 3 down: %.2f ms for a %lld ms wait\n", Mode(),
+              Ms(took), static_cast<long long>(wait.count()));
 }
 
 TEST_P(PlannerLinkTest, WithEveryReplicaDownEachCycleFailsByItsDeadline) {
