@@ -7,6 +7,8 @@
 # test once fixed: cp out/fuzz/NAME/findings/crash-* fuzz/regressions/NAME/.
 # Usage: fuzz/run_fuzzers.sh [build dir, default build/sanitize] [seconds each, default 60]
 #                            [harness names..., default all]
+# MIRAGE_FUZZ_SEED: libFuzzer's -seed (CI sets 1, so a run depends on the code, not on luck);
+# unset, each run draws its own.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build/sanitize}"
@@ -24,7 +26,9 @@ for name in "${NAMES[@]}"; do
   out="out/fuzz/$name"
   mkdir -p "$out/corpus" "$out/findings"
   log="$out/fuzz.log"
-  if "$BUILD/fuzz/${name}_fuzzer" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 \
+  seed=()
+  [ -z "${MIRAGE_FUZZ_SEED:-}" ] || seed=(-seed="$MIRAGE_FUZZ_SEED")
+  if "$BUILD/fuzz/${name}_fuzzer" "${seed[@]}" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$out/findings/" \
       "$out/corpus" "$SEEDS/$name" "fuzz/regressions/$name" >"$log" 2>&1; then
     status=ok
@@ -39,6 +43,7 @@ for name in "${NAMES[@]}"; do
     "$SECONDS_EACH" "${execs:-?}" "${rate:-?}" "${cov:-?}" "$(ls "$out/corpus" | wc -l)"
   if [ "$status" = FINDING ]; then
     grep -m5 -E "ERROR: |FUZZ_CHECK|SUMMARY|Test unit written" "$log" | sed "s/^/    /" || true
+    echo "    the whole log: $log; to rerun a finding: $BUILD/fuzz/${name}_fuzzer $out/findings/FILE"
   fi
 done
 exit "$failed"
