@@ -73,7 +73,15 @@ class PlannerService::StreamReactor final
     : public grpc::ServerBidiReactor<v1::PlanRequest, v1::PlanResponse> {
  public:
   explicit StreamReactor(PlannerService* service)
-      : service_(service), scope_(&service->in_flight_) {
+      : service_(service), scope_(&service->in_flight_), session_(&service->streams_) {
+    if (const int max = service->max_streams_.load(); session_.at_start() > max) {
+      Finish(Logged("PlanStream", "",
+                    grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                                 absl::StrCat("at capacity: this server holds at most ", max,
+                                              " PlanStream sessions; open the session on "
+                                              "another replica"))));
+      return;
+    }
     StartRead(&request_);
   }
 
@@ -109,6 +117,7 @@ class PlannerService::StreamReactor final
  private:
   PlannerService* service_;
   CallScope scope_;
+  CallScope session_;  // in streams_
   v1::PlanRequest request_;
   v1::PlanResponse response_;
 };
@@ -125,7 +134,7 @@ grpc::Status PlannerService::Hallucinate(grpc::ServerContext* context,
   static const hallucination::HallucinationConfig kDefaults;
   const CallScope scope(&in_flight_);
   const CallScope computing(&hallucinating_);
-  if (hallucinating_.load() > max_concurrent_hallucinate_.load()) {
+  if (computing.at_start() > max_concurrent_hallucinate_.load()) {
     return Logged("Hallucinate", "",
                   grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
                                absl::StrCat("the server computes at most ",

@@ -37,6 +37,11 @@ class PlannerService final : public PlannerServiceBase {
   // At most 'n' Hallucinate calls compute at once (each may take seconds of a core); more get
   // RESOURCE_EXHAUSTED at once, so one client cannot take every core. Default 1.
   void SetMaxConcurrentHallucinate(int n) { max_concurrent_hallucinate_ = n; }
+  // At most 'n' PlanStream sessions are open at once, over all connections; more are answered
+  // UNAVAILABLE at once (another replica takes them). Default 1024.
+  void SetMaxStreams(int n) { max_streams_ = n; }
+  // PlanStream sessions open now.
+  int streams() const { return streams_.load(); }
   HallucinateLimits hallucinate_limits() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return hallucinate_limits_;
@@ -69,18 +74,22 @@ class PlannerService final : public PlannerServiceBase {
   // Counts a call in in_flight_ while it lives.
   class CallScope {
    public:
-    explicit CallScope(std::atomic<int>* count) : count_(count) { ++*count_; }
+    explicit CallScope(std::atomic<int>* count) : count_(count), at_start_(++*count_) {}
     ~CallScope() { --*count_; }
     CallScope(const CallScope&) = delete;
     CallScope& operator=(const CallScope&) = delete;
+    int at_start() const { return at_start_; }  // the count with this call, when it began
 
    private:
     std::atomic<int>* count_;
+    int at_start_;
   };
 
   std::atomic<int> in_flight_{0};
   std::atomic<int> hallucinating_{0};
   std::atomic<int> max_concurrent_hallucinate_{1};
+  std::atomic<int> streams_{0};
+  std::atomic<int> max_streams_{1024};
   std::atomic<bool> draining_{false};
   mutable std::mutex mutex_;
   std::shared_ptr<const PolicyRegistry> registry_;  // guarded by mutex_

@@ -61,6 +61,10 @@ absl::Status ServerSettings::Validate() const {
   if (limits.max_concurrent_streams < 1) {
     return absl::InvalidArgumentError("limits.max_concurrent_streams must be >= 1");
   }
+  if (limits.max_streams < 1 || limits.max_streams > 1000000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("limits.max_streams must be in [1, 1000000] (got ", limits.max_streams, ")"));
+  }
   if (limits.max_hallucinate_configurations < 1 || limits.max_hallucinate_configurations > 4096) {
     return absl::InvalidArgumentError("limits.max_hallucinate_configurations must be in [1, 4096]");
   }
@@ -107,6 +111,7 @@ absl::StatusOr<ServerSettings> ParseServerConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(l, max_hallucinate_configurations, c.limits.max_hallucinate_configurations);
   MIRAGE_APPLY(l, max_hallucinate_samples, c.limits.max_hallucinate_samples);
   MIRAGE_APPLY(l, max_concurrent_hallucinate, c.limits.max_concurrent_hallucinate);
+  MIRAGE_APPLY(l, max_streams, c.limits.max_streams);
   MIRAGE_APPLY(m.metrics(), address, c.metrics_address);
   MIRAGE_APPLY(m.log(), level, c.log_level);
   if (m.log().format() == pb::LogConfig::FORMAT_JSON) {

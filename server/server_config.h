@@ -39,6 +39,7 @@ struct ServerSettings {
     int max_hallucinate_configurations = 512;
     int max_hallucinate_samples = 64;
     int max_concurrent_hallucinate = 1;
+    int max_streams = 1024;  // PlanStream sessions at once, server-wide
   } limits;
 
   std::string metrics_address;  // empty: no /metrics

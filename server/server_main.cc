@@ -91,6 +91,7 @@ int Run(const Flags& flags) {
   hallucinate_limits.max_samples = settings->limits.max_hallucinate_samples;
   service.SetHallucinateLimits(hallucinate_limits);
   service.SetMaxConcurrentHallucinate(settings->limits.max_concurrent_hallucinate);
+  service.SetMaxStreams(settings->limits.max_streams);
 
   metrics::MetricsRegistry metrics_registry;
   metrics::ServerMetrics server_metrics(&metrics_registry, mirage::kMirageVersion);

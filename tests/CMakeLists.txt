@@ -107,6 +107,13 @@ foreach(t server_admin_end_to_end_test tls_end_to_end_test
   target_compile_definitions(${t} PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
   add_dependencies(${t} mirage-server)
 endforeach()
+# The bounds on PlanStream sessions (server-wide and per connection), and the bridge's link
+# moving to another replica when one is full.
+mirage_test(stream_limits_end_to_end_test server/stream_limits_end_to_end_test.cc
+            DEPS mirage::grpc_api mirage::bridge_link)
+target_compile_definitions(stream_limits_end_to_end_test
+                           PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
+add_dependencies(stream_limits_end_to_end_test mirage-server)
 
 # The server's Prometheus metrics: registry and families, the /metrics endpoint over real sockets,
 # and the interceptor inside a real in-process gRPC server.

@@ -33,6 +33,7 @@ TEST(ServerConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file->limits.max_hallucinate_configurations, d.limits.max_hallucinate_configurations);
   EXPECT_EQ(file->limits.max_hallucinate_samples, d.limits.max_hallucinate_samples);
   EXPECT_EQ(file->limits.max_concurrent_hallucinate, d.limits.max_concurrent_hallucinate);
+  EXPECT_EQ(file->limits.max_streams, d.limits.max_streams);
   EXPECT_EQ(file->metrics_address, d.metrics_address);
   EXPECT_EQ(file->log_level, d.log_level);
   EXPECT_EQ(file->log_format, d.log_format);
@@ -122,6 +123,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"limits { max_hallucinate_configurations: 0 }", "max_hallucinate_configurations"},
         BadConfig{"limits { max_hallucinate_samples: -1 }", "max_hallucinate_samples"},
         BadConfig{"limits { max_concurrent_hallucinate: 0 }", "max_concurrent_hallucinate"},
+        BadConfig{"limits { max_streams: 0 }", "max_streams"},
         BadConfig{"metrics { address: \"9464\" }", "metrics.address"},
         BadConfig{"log { level: \"loud\" }", "log.level"},
         BadConfig{"drain_timeout_s: nan", "drain_timeout_s"},
