@@ -53,6 +53,10 @@ struct Inbox {
     std::lock_guard<std::mutex> lock(mutex);
     return messages.back();
   }
+  std::vector<M> all() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return messages;
+  }
   void clear() {
     std::lock_guard<std::mutex> lock(mutex);
     messages.clear();
