@@ -22,6 +22,19 @@ absl::Status LidarSpec::Validate() const {
         absl::StrCat("lidar angles must be finite with a positive increment, got angle_min ",
                      angle_min, " angle_increment ", angle_increment));
   }
+  // No LiDAR resolves finer than a microradian (100000 beams over a full turn are 63 urad
+  // apart), and a sensor's first beam is within a turn of its x axis. Beyond those, beam index
+  // arithmetic (angle / increment) leaves the range of int: the model_file fuzzer found a model
+  // whose layout had an increment of 1e-262 rad.
+  if (beams > 1 && angle_increment < kMinAngleIncrement) {
+    return absl::InvalidArgumentError(absl::StrCat("lidar angle_increment must be at least ",
+                                                   kMinAngleIncrement, " rad, got ",
+                                                   angle_increment));
+  }
+  if (std::abs(angle_min) > 2.0 * M_PI + 1e-9) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("lidar angle_min must be within [-2 pi, 2 pi], got ", angle_min));
+  }
   if (angle_increment * (beams - 1) > 2.0 * M_PI + 1e-9) {
     return absl::InvalidArgumentError(
         absl::StrCat("lidar beams cover ", angle_increment * (beams - 1), " rad, over 2 pi"));

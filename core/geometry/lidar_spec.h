@@ -24,9 +24,11 @@ struct LidarSpec {
   // True when beam i and beam beams-1-i mirror each other across the robot's x axis, so a
   // scan can be flipped left-right (the flip augmentation needs it).
   bool IsMirrorSymmetric(double tolerance = 1e-9) const;
-  // InvalidArgument with the reason unless the layout is usable (beams >= 1, finite angles,
-  // positive increment, coverage within 2 pi, 0 <= range_min < range_max, finite mount).
+  // InvalidArgument with the reason unless the layout is usable (1 to 100000 beams, angle_min
+  // within [-2 pi, 2 pi], an increment of at least kMinAngleIncrement when beams > 1, coverage
+  // within 2 pi, 0 <= range_min < range_max, finite mount).
   absl::Status Validate() const;
+  static constexpr double kMinAngleIncrement = 1e-6;  // radians
 
   // The Hokuyo UST-10LX of the Jackal (720 beams over 270 degrees), clipped at 'range_max'.
   static LidarSpec Ust10lx(double range_max = 2.5);

@@ -92,6 +92,28 @@ TEST(PlanRequestTest, RefusesMissingOrInconsistentFields) {
   }
 }
 
+// Beams 1e-20 rad apart (valid floats, a consistent angle_max) would drive the resampler's beam
+// index arithmetic far out of int's range (undefined behaviour, then a loop of 1e20 steps): the
+// layout is refused, by the planner too.
+TEST(PlanRequestTest, BeamsFinerThanAMicroradianApartAreRefused) {
+  v1::PlanRequest r = Request();
+  v1::LaserScan* scan = r.mutable_scan();
+  scan->clear_ranges();
+  scan->add_ranges(1.0f);
+  scan->add_ranges(1.0f);
+  scan->set_angle_increment(1e-20f);
+  scan->set_angle_max(scan->angle_min() + 1e-20f);
+  absl::StatusOr<planning::PlanInput> in = ToPlanInput(r);
+  ASSERT_TRUE(in.ok()) << in.status();  // the message itself is consistent
+  const absl::Status s = planning::ValidatePlanInput(*in);
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("angle_increment"), std::string::npos) << s.message();
+  auto planner =
+      planning::MakeModelPlanner(testing::LoadShippedModel("hlsd-1.0"), planning::PlannerConfig{});
+  ASSERT_TRUE(planner.ok());
+  EXPECT_EQ((*planner)->Plan(*in).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
 // Through the request and response messages, a planner answers exactly what it answers
 // in-process: float32 scan angles still match the model's layout.
 TEST(PlanRequestTest, CommandThroughTheMessagesEqualsTheInProcessCommand) {

@@ -109,12 +109,24 @@ TEST(LidarSpecTest, ValidateRejectsBadAngles) {
       {"zero increment", [](LidarSpec& s) { s.angle_increment = 0.0; }},
       {"negative increment", [](LidarSpec& s) { s.angle_increment = -0.01; }},
       {"over 2 pi", [](LidarSpec& s) { s.angle_increment = 2.0 * M_PI / 719.0 * 1.001; }},
+      {"a 1e-262 rad increment (a fuzz finding)", [](LidarSpec& s) { s.angle_increment = 1e-262; }},
+      {"under a microradian", [](LidarSpec& s) { s.angle_increment = 0.9e-6; }},
+      {"angle_min past a turn", [](LidarSpec& s) { s.angle_min = -7.0; }},
+      {"angle_min 1e300", [](LidarSpec& s) { s.angle_min = 1e300; }},
   };
   for (const auto& [what, mutate] : cases) {
     LidarSpec spec = LidarSpec::Ust10lx();
     mutate(spec);
     ExpectInvalid(spec, what);
   }
+  // The finest increment allowed, and any increment for one beam.
+  LidarSpec fine = LidarSpec::Ust10lx();
+  fine.angle_increment = LidarSpec::kMinAngleIncrement;
+  EXPECT_TRUE(fine.Validate().ok()) << fine.Validate();
+  LidarSpec single = LidarSpec::Ust10lx();
+  single.beams = 1;
+  single.angle_increment = 1e-262;
+  EXPECT_TRUE(single.Validate().ok()) << single.Validate();
   // Exactly a full turn (first and last beam coincide) is allowed.
   LidarSpec full = LidarSpec::Ust10lx();
   full.angle_increment = 2.0 * M_PI / 719.0;
