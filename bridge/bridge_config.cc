@@ -67,6 +67,7 @@ absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(m, rate_hz, l.rate_hz);
   MIRAGE_APPLY(m, policy, l.policy);
   MIRAGE_APPLY(m, deadline_fraction, l.deadline_fraction);
+  MIRAGE_APPLY(m, request_timeout_s, l.request_timeout_s);
   MIRAGE_APPLY(m, scan_timeout_s, l.scan_timeout_s);
   MIRAGE_APPLY(m, odom_timeout_s, l.odom_timeout_s);
   MIRAGE_APPLY(m, global_path, l.global_path);

@@ -29,6 +29,10 @@ absl::Status ControlLoopConfig::Validate() const {
   if (!(deadline_fraction > 0.0 && deadline_fraction <= 1.0)) {
     return absl::InvalidArgumentError("deadline_fraction must be in (0, 1]");
   }
+  if (!(request_timeout_s >= 0.0 && request_timeout_s <= 60.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("request_timeout_s must be in [0, 60] (got ", request_timeout_s, ")"));
+  }
   if (!(scan_timeout_s > 0.0 && std::isfinite(scan_timeout_s))) {
     return absl::InvalidArgumentError("scan_timeout_s must be > 0");
   }
@@ -171,8 +175,8 @@ const CycleReport& ControlLoop::RunCycle() {
 
   BuildRequest(*scan, *odom, nav, goal->goal);
   const auto sent = std::chrono::steady_clock::now();
-  const auto deadline = sent + std::chrono::microseconds(static_cast<int64_t>(
-                                   config_.period() * config_.deadline_fraction * 1e6));
+  const auto deadline =
+      sent + std::chrono::microseconds(static_cast<int64_t>(config_.request_deadline_s() * 1e6));
   absl::StatusOr<v1::PlanResponse> response = link_->Plan(request_, deadline);
   report_.request_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();

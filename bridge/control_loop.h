@@ -22,6 +22,13 @@ struct ControlLoopConfig {
   // Each request must be answered within this fraction of the control period, so a late
   // answer never drives the robot on an old scan (a stop instead).
   double deadline_fraction = 0.8;
+  // > 0: each request's deadline (seconds) instead. For a simulated robot that waits for its
+  // commands, so that an evaluation through the servers does not depend on the machine's load.
+  double request_timeout_s = 0.0;
+  // The deadline of each request, seconds.
+  double request_deadline_s() const {
+    return request_timeout_s > 0.0 ? request_timeout_s : period() * deadline_fraction;
+  }
   // A scan or odometry older than this stops the robot (seconds on the robot's clock). With the
   // defaults a sensor that goes quiet stops the robot within 150 ms + one period = 200 ms.
   double scan_timeout_s = 0.15;

@@ -40,8 +40,6 @@ class PlannerService final : public PlannerServiceBase {
   // At most 'n' PlanStream sessions are open at once, over all connections; more are answered
   // UNAVAILABLE at once (another replica takes them). Default 1024.
   void SetMaxStreams(int n) { max_streams_ = n; }
-  // PlanStream sessions open now.
-  int streams() const { return streams_.load(); }
   HallucinateLimits hallucinate_limits() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return hallucinate_limits_;
@@ -71,7 +69,7 @@ class PlannerService final : public PlannerServiceBase {
   grpc::Status PlanOnce(const PolicyRegistry& registry, const v1::PlanRequest& request,
                         v1::PlanResponse* response) const;
 
-  // Counts a call in in_flight_ while it lives.
+  // Counts a call in one of the counters (in_flight_, hallucinating_, streams_) while it lives.
   class CallScope {
    public:
     explicit CallScope(std::atomic<int>* count) : count_(count), at_start_(++*count_) {}

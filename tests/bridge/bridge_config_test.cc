@@ -20,6 +20,7 @@ TEST(BridgeConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file->loop.rate_hz, d.loop.rate_hz);
   EXPECT_EQ(file->loop.policy, d.loop.policy);
   EXPECT_EQ(file->loop.deadline_fraction, d.loop.deadline_fraction);
+  EXPECT_EQ(file->loop.request_timeout_s, d.loop.request_timeout_s);
   EXPECT_EQ(file->loop.scan_timeout_s, d.loop.scan_timeout_s);
   EXPECT_EQ(file->loop.odom_timeout_s, d.loop.odom_timeout_s);
   EXPECT_EQ(file->loop.global_path, d.loop.global_path);
@@ -110,6 +111,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadConfig{"rate: 20", "rate"}, BadConfig{"rate_hz: 0", "rate_hz"},
                       BadConfig{"rate_hz: nan", "rate_hz"}, BadConfig{"policy: \"\"", "policy"},
                       BadConfig{"deadline_fraction: 1.5", "deadline_fraction"},
+                      BadConfig{"request_timeout_s: -1", "request_timeout_s"},
+                      BadConfig{"request_timeout_s: nan", "request_timeout_s"},
                       BadConfig{"scan_timeout_s: 0", "scan_timeout_s"},
                       BadConfig{"odom_timeout_s: -1", "odom_timeout_s"},
                       BadConfig{"max_speed: -1", "max_speed"},

@@ -130,7 +130,9 @@ TEST_F(BridgeEndToEndTest, ReachesTheGoalWithTheSameOutcomeAsTheInProcessEvaluat
     auto link = Link({server->target()});
     bridge::ControlLoopConfig config;
     config.policy = "lfh-1.0";
-    config.deadline_fraction = 1.0;
+    // The simulated robot waits for each answer: a generous deadline, so the comparison does not
+    // depend on the machine's load (one request over 50 ms was seen under ASan in CI).
+    config.request_timeout_s = 2.0;
     // The simulated robot enforces the same acceleration limits itself. The bridge's own clamp
     // (from the measured velocity, one period ahead) is the same in exact arithmetic but rounds
     // differently in the last bit, which a closed loop amplifies over a run; for a bit-exact
@@ -267,6 +269,42 @@ TEST_F(BridgeEndToEndTest, ASlowServerStopsTheRobotInsteadOfSendingStaleCommands
   }
   EXPECT_NE(loop.stats().first_stop_reason.find("DEADLINE_EXCEEDED"), std::string::npos)
       << loop.stats().first_stop_reason;
+}
+
+// request_timeout_s: a simulated robot that waits for its answers is driven through a server
+// slower than the default deadline (40 ms) with no stop, exactly as through a fast one.
+TEST_F(BridgeEndToEndTest, ARequestTimeoutPastTheSlowServersDelayDrivesThroughIt) {
+  auto server = StartServer();
+  testing::TcpDelayProxy slow(server->port(), std::chrono::milliseconds(25));  // each way
+  ASSERT_TRUE(slow.Start());
+  bridge::ControlLoopConfig config;
+  config.policy = "hlsd-1.0";
+  config.request_timeout_s = 2.0;
+  constexpr int kCycles = 40;
+  std::vector<std::vector<CycleReport>> runs;
+  for (const std::string& target : {server->target(), slow.target()}) {
+    auto robot = Robot(1, false);
+    auto link = Link({target});
+    bridge::ControlLoop loop(config, robot.get(), link.get());
+    std::atomic<bool> stop{false};
+    std::vector<CycleReport> reports;
+    ASSERT_TRUE(loop.Run(stop,
+                         [&](const CycleReport& r) {
+                           reports.push_back(r);
+                           if (reports.size() == kCycles) stop = true;
+                         })
+                    .ok());
+    EXPECT_EQ(loop.stats().stopped, 0) << target << ": " << loop.stats().first_stop_reason;
+    runs.push_back(std::move(reports));
+  }
+  ASSERT_EQ(runs[0].size(), static_cast<size_t>(kCycles));
+  ASSERT_EQ(runs[1].size(), runs[0].size());
+  for (size_t k = 0; k < runs[0].size(); ++k) {
+    EXPECT_EQ(runs[1][k].state, CycleState::kDriving) << "cycle " << k;
+    EXPECT_EQ(runs[1][k].command.v, runs[0][k].command.v) << "cycle " << k;
+    EXPECT_EQ(runs[1][k].command.w, runs[0][k].command.w) << "cycle " << k;
+    EXPECT_GE(runs[1][k].request_ms, 50.0) << "cycle " << k << " went past the delay";
+  }
 }
 
 }  // namespace

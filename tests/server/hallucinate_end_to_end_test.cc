@@ -192,8 +192,13 @@ TEST_F(HallucinateEndToEndTest, OnlyOneComputesAtOnceTheRestAreToldToRetry) {
   std::atomic<bool> done{false};
   grpc::Status big_status;
   std::thread worker([&] {
-    v1::HallucinateResponse response;
-    big_status = Call(big, &response);
+    // A small one may take the slot first (seen under ASan): the big one retries, as told.
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      v1::HallucinateResponse response;
+      big_status = Call(big, &response);
+      if (big_status.error_code() != grpc::StatusCode::RESOURCE_EXHAUSTED) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     done = true;
   });
   v1::HallucinateRequest small = SCurve(v1::TECHNIQUE_MOST_CONSTRAINED, 5.0);
