@@ -128,6 +128,7 @@ TEST_F(StreamLimitsEndToEndTest, SessionsPastMaxStreamsAreRefusedOverEveryConnec
   context.set_deadline(In(seconds(10)));
   v1::PlanResponse response;
   EXPECT_TRUE(stub->Plan(&context, testing::OpenPlanRequest("hlsd-1.0"), &response).ok());
+  for (Session* session : {&a, &b, &c}) EXPECT_TRUE(session->Close().ok());
 }
 
 TEST_F(StreamLimitsEndToEndTest, StreamsPastOneConnectionsLimitWaitForAPlaceAndNoneFails) {
@@ -163,13 +164,13 @@ TEST_F(StreamLimitsEndToEndTest, StreamsPastOneConnectionsLimitWaitForAPlaceAndN
 // failed cycle.
 TEST_F(StreamLimitsEndToEndTest, TheBridgeOpensItsSessionOnAnotherReplicaWhenOneIsFull) {
   testing::ServerProcess full;
-  testing::ServerProcess free;
+  testing::ServerProcess spare;
   ASSERT_NO_FATAL_FAILURE(Start(&full, "max_streams: 1"));
-  ASSERT_NO_FATAL_FAILURE(Start(&free, "max_streams: 1"));
+  ASSERT_NO_FATAL_FAILURE(Start(&spare, "max_streams: 1"));
   Session holder(Connection(full.target(), 0));
   ASSERT_TRUE(holder.Cycle());
   bridge::PlannerLinkOptions options;
-  options.servers = {full.target(), free.target()};
+  options.servers = {full.target(), spare.target()};
   options.stream = true;
   absl::StatusOr<std::unique_ptr<bridge::PlannerLink>> link = bridge::PlannerLink::Create(options);
   ASSERT_TRUE(link.ok()) << link.status();
@@ -178,7 +179,7 @@ TEST_F(StreamLimitsEndToEndTest, TheBridgeOpensItsSessionOnAnotherReplicaWhenOne
     absl::StatusOr<v1::PlanResponse> r = (*link)->Plan(
         testing::OpenPlanRequest("hlsd-1.0"), std::chrono::steady_clock::now() + seconds(5));
     ASSERT_TRUE(r.ok()) << "cycle " << k << ": " << r.status();
-    EXPECT_EQ((*link)->last_server(), free.target());
+    EXPECT_EQ((*link)->last_server(), spare.target());
   }
   const bridge::PlannerLinkStats stats = (*link)->stats();
   EXPECT_EQ(stats.failed, 0);
