@@ -13,6 +13,10 @@ option(MIRAGE_WERROR "Treat compiler warnings as errors" OFF)
 option(MIRAGE_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(MIRAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(MIRAGE_BUILD_FUZZERS "Build the fuzz harnesses and their seed generator (fuzz/)" ON)
+# The physics simulator (core/sim/physics_robot: a MuJoCo Jackal; Debian's libmujoco-dev 2.2.2,
+# its CMake package 'mujoco'). ON (default) requires it; the images, which do not simulate,
+# build without it.
+option(MIRAGE_WITH_PHYSICS "Build the MuJoCo physics simulator" ON)
 # The CPU the binaries are built for. Eigen is header-only, so every translation unit must agree
 # on the vector width: the flag applies project-wide. "native" (default) uses all of the build
 # machine's instructions (AVX-512 on the project's machines: 3-4x faster training); pass
@@ -49,6 +53,9 @@ find_package(spdlog CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+if(MIRAGE_WITH_PHYSICS)
+  find_package(mujoco 2.2 CONFIG REQUIRED)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(proto)

@@ -11,6 +11,9 @@ mirage_benchmark(hallucination_bench hallucination_bench.cc DEPS mirage::halluci
 mirage_benchmark(nn_bench nn_bench.cc DEPS mirage::nn)
 mirage_benchmark(navigation_bench navigation_bench.cc DEPS mirage::navigation mirage::sim)
 mirage_benchmark(planning_bench planning_bench.cc DEPS mirage::planning mirage::proto_convert mirage::sim)
+if(MIRAGE_WITH_PHYSICS)
+  mirage_benchmark(physics_bench physics_bench.cc DEPS mirage::physics)
+endif()
 target_compile_definitions(planning_bench PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Metrics: counter increments, histogram observations, a scrape's rendering and the gRPC

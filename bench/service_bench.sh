@@ -5,6 +5,12 @@
 #   saturation (PlanStream sessions or many unary clients): >= 20,000 Plan/s, p99 bounded
 # Also the other policies' unary latency, the cost of the metrics interceptor, and the server's
 # CPU per request and peak memory. Prints a markdown table; exits 1 if a goal is missed.
+# The floor beside the figure: before each Plan run, unless the same server already had it, the
+# same `mirage bench` sends the standard grpc.health.v1.Health/Check (`--rpc check`, unary, to the
+# whole server) at the same concurrency and connections; a second table gives each Plan run's
+# QPS, p50 and p99 beside the Check's and as a ratio to it (a PlanStream run against unary
+# Checks: Health has no request-response stream), so the service's overhead reads against
+# gRPC's own on this machine. A Check run with any failure also exits 1.
 # Usage: bench/service_bench.sh [build dir, default build/release] [seconds per run, default 5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,15 +47,38 @@ stop_server() {
 server_cpu_ticks() { awk '{print $14 + $15}' "/proc/$SERVER_PID/stat"; }
 
 missed=0
+SERVER_TAG=0  # which server the Check runs were measured on
+: >"$WORK/pairs.tsv"
 echo "| run | QPS | p50 | p90 | p99 | max | server CPU per request | goal |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
-run() {  # run "label" "goal" bench args...
-  local label="$1" goal="$2"; shift 2
-  local before after
+bench() {  # bench out.json bench args...
+  local out="$1"; shift
+  # A run with failed requests exits 1: its JSON tells which; the table's checks report it.
+  "$BUILD/client/mirage" bench -s "127.0.0.1:$PORT" -d "$SECONDS_PER_RUN" --json "$@" >"$out" ||
+    true
+}
+check_floor() {  # check_floor clients connections: the Check run at that load on this server
+  local json="$WORK/check-$SERVER_TAG-$1-$2.json"
+  if [ ! -s "$json" ]; then
+    bench "$json" --rpc check -c "$1" --connections "$2"
+    python3 - "$json" <<'PY' || missed=1
+import json, sys
+r = json.load(open(sys.argv[1]))
+if not (r["ok"] > 0 and r["codes"] == {"OK": r["count"]}):
+    sys.exit(f"health Check run failed: {r}")
+PY
+  fi
+  CHECK_JSON="$json"
+}
+run() {  # run "label" "goal" clients connections bench args...
+  local label="$1" goal="$2" clients="$3" connections="$4"; shift 4
+  local before after json="$WORK/plan-$(wc -l <"$WORK/pairs.tsv").json"
+  check_floor "$clients" "$connections"
   before=$(server_cpu_ticks)
-  "$BUILD/client/mirage" bench -s "127.0.0.1:$PORT" -d "$SECONDS_PER_RUN" --json "$@" >"$WORK/run.json"
+  bench "$json" -c "$clients" --connections "$connections" "$@"
   after=$(server_cpu_ticks)
-  python3 - "$WORK/run.json" "$label" "$goal" "$((after - before))" "$TICKS" <<'PY' || missed=1
+  printf '%s\t%s\t%s\n' "$label" "$json" "$CHECK_JSON" >>"$WORK/pairs.tsv"
+  python3 - "$json" "$label" "$goal" "$((after - before))" "$TICKS" <<'PY' || missed=1
 import json, sys
 r = json.load(open(sys.argv[1]))
 label, goal, ticks, hz = sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])
@@ -71,22 +100,45 @@ PY
 }
 
 start_server
-run "unary hlsd-1.0, 1 client" "p50<=150" -p hlsd-1.0 -c 1
-run "unary hlsd-1.0-safety, 1 client" "" -p hlsd-1.0-safety -c 1
-run "unary lfh-1.0, 1 client" "" -p lfh-1.0 -c 1
-run "unary dwa, 1 client" "" -p dwa -c 1
-run "unary hlsd-1.0, 16 clients on 4 connections" "" -p hlsd-1.0 -c 16 --connections 4
-run "PlanStream hlsd-1.0, 4 sessions on 4 connections" "" -p hlsd-1.0 -c 4 --connections 4 --stream
-run "PlanStream hlsd-1.0, 16 sessions on 4 connections" "qps>=20000" -p hlsd-1.0 -c 16 --connections 4 --stream
-run "PlanStream hlsd-1.0, 64 sessions on 8 connections" "qps>=20000" -p hlsd-1.0 -c 64 --connections 8 --stream
+run "unary hlsd-1.0, 1 client" "p50<=150" 1 1 -p hlsd-1.0
+run "unary hlsd-1.0-safety, 1 client" "" 1 1 -p hlsd-1.0-safety
+run "unary lfh-1.0, 1 client" "" 1 1 -p lfh-1.0
+run "unary dwa, 1 client" "" 1 1 -p dwa
+run "unary hlsd-1.0, 16 clients on 4 connections" "" 16 4 -p hlsd-1.0
+run "PlanStream hlsd-1.0, 4 sessions on 4 connections" "" 4 4 -p hlsd-1.0 --stream
+run "PlanStream hlsd-1.0, 16 sessions on 4 connections" "qps>=20000" 16 4 -p hlsd-1.0 --stream
+run "PlanStream hlsd-1.0, 64 sessions on 8 connections" "qps>=20000" 64 8 -p hlsd-1.0 --stream
 peak_kib=$(awk '/VmHWM/ {print $2}' "/proc/$SERVER_PID/status")
 stop_server
 
 printf 'metrics { address: "127.0.0.1:0" }\n' >"$WORK/metrics.textproto"
 start_server "$WORK/metrics.textproto"
-run "PlanStream hlsd-1.0, 16 sessions, metrics on" "" -p hlsd-1.0 -c 16 --connections 4 --stream
+SERVER_TAG=1
+run "PlanStream hlsd-1.0, 16 sessions, metrics on" "" 16 4 -p hlsd-1.0 --stream
 stop_server
 
+echo
+echo "Against the floor: each Plan run beside unary grpc.health.v1.Health/Check at the same"
+echo "clients and connections on the same server (ratio = Plan / Check)."
+echo
+python3 - "$WORK/pairs.tsv" <<'PY' || missed=1
+import json, sys
+print("| run | QPS (Plan / Check) | ratio | p50 (Plan / Check) | ratio | p99 (Plan / Check) "
+      "| ratio |")
+print("| --- | --- | --- | --- | --- | --- | --- |")
+for line in open(sys.argv[1]):
+    label, plan_path, check_path = line.rstrip("\n").split("\t")
+    try:
+        p, c = json.load(open(plan_path)), json.load(open(check_path))
+    except (OSError, ValueError):
+        print(f"| {label} | no figures: a run failed | | | | | |")
+        continue
+    def ratio(key):
+        return f"{p[key] / c[key]:.2f}x" if c[key] > 0 else "n/a"
+    print(f"| {label} | {p['qps'] / 1000:.1f} k / {c['qps'] / 1000:.1f} k | {ratio('qps')} | "
+          f"{p['p50_us']:.0f} / {c['p50_us']:.0f} us | {ratio('p50_us')} | "
+          f"{p['p99_us']:.0f} / {c['p99_us']:.0f} us | {ratio('p99_us')} |")
+PY
 echo
 echo "server peak memory (VmHWM) after the runs without metrics: $((peak_kib / 1024)) MiB"
 lscpu | grep -E "Model name|^CPU\(s\)" || true

@@ -1,6 +1,5 @@
 #include "bridge/control_loop.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -195,7 +194,7 @@ const CycleReport& ControlLoop::RunCycle() {
   // Within the bounds, and reachable from the measured velocity in one period.
   report_.command = config_.limits.Step(odom->velocity, robot::Twist{v, w}, config_.period());
   report_.state = CycleState::kDriving;
-  request_ms_.push_back(report_.request_ms);
+  request_ms_.Record(report_.request_ms);
   report_.mode = response->mode();
   report_.server = link_->last_server();
   state_ = response->planner_state();
@@ -208,16 +207,6 @@ const CycleReport& ControlLoop::RunCycle() {
   }
   stopped_ = false;
   return report_;
-}
-
-double ControlLoop::RequestMsPercentile(double p) const {
-  if (request_ms_.empty()) return 0.0;
-  std::vector<double> v = request_ms_;
-  const size_t n = v.size();
-  const size_t rank =
-      std::clamp<size_t>(static_cast<size_t>(std::ceil(p / 100.0 * static_cast<double>(n))), 1, n);
-  std::nth_element(v.begin(), v.begin() + static_cast<ptrdiff_t>(rank - 1), v.end());
-  return v[rank - 1];
 }
 
 absl::Status ControlLoop::Run(const std::atomic<bool>& stop, const Observer& observer) {

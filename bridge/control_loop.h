@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <functional>
 #include <string>
-#include <vector>
 
 #include "absl/status/status.h"
+#include "bridge/latency_histogram.h"
 #include "bridge/planner_link.h"
 #include "bridge/robot_backend.h"
 #include "core/navigation/navigator.h"
@@ -100,8 +100,11 @@ class ControlLoop {
 
   const LoopStats& stats() const { return stats_; }
   // The 'p'-th percentile (nearest rank, p in (0, 100]) of the answered requests' round trips,
-  // milliseconds; 0 before any.
-  double RequestMsPercentile(double p) const;
+  // milliseconds; 0 before any. An estimate within 1 % from 1 us to 60 s (LatencyHistogram).
+  double RequestMsPercentile(double p) const { return request_ms_.Percentile(p); }
+  // The answered requests' round trips (ms) since the loop started: count, min, max, mean,
+  // percentiles, in constant memory however long the loop runs.
+  const LatencyHistogram& request_ms() const { return request_ms_; }
 
  private:
   // Zero command with 'state' (and 'reason' when stopped).
@@ -122,7 +125,7 @@ class ControlLoop {
   bool stopped_ = false;     // the last cycle was a safety stop
   std::string last_reason_;  // logged on change only
   double start_wall_ = 0.0;
-  std::vector<double> request_ms_;  // answered requests' round trips
+  LatencyHistogram request_ms_;  // answered requests' round trips
 };
 
 }  // namespace mirage::bridge

@@ -4,6 +4,7 @@ mirage_library(common
   SOURCES
     common/atomic_file.cc
     common/crc32c.cc
+    common/quote.cc
   DEPS absl::status absl::statusor absl::strings)
 
 mirage_library(geometry
@@ -64,20 +65,36 @@ mirage_library(sim
     sim/barn_world.cc
     sim/episode.cc
     sim/lidar_simulator.cc
+    sim/robot_model.cc
   DEPS mirage::robot)
+
+# The physics simulator: a Jackal in MuJoCo (skid-steer, torque limits, friction, contacts),
+# its MJCF generated from config.
+if(MIRAGE_WITH_PHYSICS)
+  mirage_library(physics
+    SOURCES
+      sim/jackal_model.cc
+      sim/physics_model.cc
+      sim/physics_robot.cc
+    DEPS mirage::sim mirage::robot mirage::common absl::status absl::statusor absl::strings
+         mujoco::mujoco)
+endif()
 
 # The robot side of navigation: rolling occupancy map, global path planner, progress checks.
 mirage_library(navigation
   SOURCES
     navigation/grid_planner.cc
+    navigation/grid_planner_path.cc
     navigation/navigator.cc
     navigation/occupancy_grid.cc
     navigation/progress_monitor.cc
   DEPS mirage::geometry)
 
-# The Planner interface that the server, the evaluation and the tests call.
+# The Planner interface that the server, the evaluation and the tests call, with what every
+# planner shares of its input's geometry (the planning reach, the path ahead, the local goal).
 mirage_library(planner_api
   SOURCES
+    planning/local_goal.cc
     planning/planner.cc
   DEPS mirage::robot)
 
@@ -92,7 +109,6 @@ mirage_library(planning
   SOURCES
     planning/hlsd_planner.cc
     planning/lfh_planner.cc
-    planning/local_goal.cc
     planning/path_smoother.cc
     planning/planner_factory.cc
     planning/planner_state.cc

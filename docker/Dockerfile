@@ -62,6 +62,7 @@ RUN --mount=type=cache,target=/root/.cache/ccache \
       -DMIRAGE_ARCH=${MIRAGE_ARCH} \
       -DMIRAGE_WERROR=${MIRAGE_WERROR} \
       -DMIRAGE_WITH_ROS=OFF \
+      -DMIRAGE_WITH_PHYSICS=OFF \
       -DMIRAGE_BUILD_TESTS=OFF \
       -DMIRAGE_BUILD_BENCHMARKS=OFF \
       -DMIRAGE_BUILD_FUZZERS=OFF \

@@ -8,6 +8,7 @@
 //    under test);
 //  - a command is finite and within the robot's velocity bounds;
 //  - the planner state it returns is accepted back (the next cycle of a stream).
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -21,6 +22,7 @@
 #include "mirage/v1/planner_service.pb.h"
 #include "proto/convert/plan_request.h"
 #include "server/policy_registry.h"
+#include "tests/support/sanitizers.h"
 
 namespace {
 
@@ -50,7 +52,10 @@ bool ValuesValid(const v1::PlanRequest& r) {
         std::isfinite(g.odom_frame().goal().y()))) {
     return false;
   }
-  if (!std::isfinite(r.velocity().v()) || !std::isfinite(r.velocity().w())) return false;
+  if (!(std::abs(r.velocity().v()) <= mirage::planning::kMaxMeasuredSpeed &&
+        std::abs(r.velocity().w()) <= mirage::planning::kMaxMeasuredSpeed)) {
+    return false;
+  }
   if (!std::isfinite(r.max_speed()) || r.max_speed() < 0.0) return false;
   for (const v1::Point2D& p : r.global_path().points()) {
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
@@ -65,6 +70,20 @@ void CheckCommand(const mirage::planning::PlanOutput& out, const std::string& pl
   FUZZ_CHECK(out.cmd.v >= -0.5 - 1e-6 && out.cmd.v <= 2.0 + 1e-6 && std::abs(out.cmd.w) <= 3.15,
              "%s: command (%g, %g) outside the robot's bounds", planner.c_str(), out.cmd.v,
              out.cmd.w);
+}
+
+// The cost property (issue 14): every request is planned within a bound of compute time
+// whatever its values - its work is bounded by its sizes (at most 100000 beams and 10000 path
+// points). 50 ms in an optimised build (the slowest shipped policy on the largest request
+// takes about 12 ms); sanitized builds run about 3x slower, 500 ms leaves room for a busy CI.
+// Memory is bounded by libFuzzer's -rss_limit_mb in fuzz/run_fuzzers.sh.
+void CheckCost(std::chrono::steady_clock::time_point start, const std::string& planner,
+               const char* what) {
+  constexpr double kMaxMs = mirage::testing::kSanitized ? 500.0 : 50.0;
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  FUZZ_CHECK(ms <= kMaxMs, "%s: the %s took %.1f ms, over the %.0f ms bound", planner.c_str(), what,
+             ms, kMaxMs);
 }
 
 }  // namespace
@@ -95,7 +114,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                input.status().ToString().c_str());
     return 0;
   }
+  const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<mirage::planning::PlanOutput> out = planner->Plan(*input);
+  CheckCost(start, name, "first cycle");
   FUZZ_LOG("%s: %s", name.c_str(),
            out.ok() ? absl::StrCat("cmd ", out->cmd.v, " ", out->cmd.w).c_str()
                     : out.status().ToString().c_str());
@@ -110,7 +131,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   CheckCommand(*out, name);
 
   input->state = out->state;  // the next cycle of the same session
+  const auto next_start = std::chrono::steady_clock::now();
   absl::StatusOr<mirage::planning::PlanOutput> next = planner->Plan(*input);
+  CheckCost(next_start, name, "second cycle");
   FUZZ_CHECK(next.ok(), "%s refused its own state: %s", name.c_str(),
              next.status().ToString().c_str());
   CheckCommand(*next, name);

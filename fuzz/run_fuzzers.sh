@@ -28,7 +28,12 @@ for name in "${NAMES[@]}"; do
   log="$out/fuzz.log"
   seed=()
   [ -z "${MIRAGE_FUZZ_SEED:-}" ] || seed=(-seed="$MIRAGE_FUZZ_SEED")
-  if "$BUILD/fuzz/${name}_fuzzer" "${seed[@]}" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 \
+  # Cost bounds, each input: a Plan request is planned in 0.5 s under ASan (the harness checks
+  # each cycle's time itself; libFuzzer's timeout catches a hang), the others in 10 s; memory
+  # within 2 GiB (ASan's shadow and quarantine included).
+  timeout_s=10
+  [ "$name" != plan_request ] || timeout_s=2
+  if "$BUILD/fuzz/${name}_fuzzer" "${seed[@]}" -max_total_time="$SECONDS_EACH" -timeout="$timeout_s" -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$out/findings/" \
       "$out/corpus" "$SEEDS/$name" "fuzz/regressions/$name" >"$log" 2>&1; then
     status=ok

@@ -9,10 +9,13 @@ PACKAGES=(
   libabsl-dev libeigen3-dev libspdlog-dev libcli11-dev
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc grpc-proto
   libcairo2-dev fonts-dejavu-core
+  libmujoco-dev libqhull-dev  # libqhull-dev: the include path mujoco's CMake package names
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format openssl bc ccache curl
   clang libclang-rt-14-dev strace
   python3 python3-grpcio python3-protobuf
+  # raw HTTP/2 frames for the deadline probe (tests/server/raw_deadline_probe.py)
+  python3-hyperframe python3-hpack
   # ROS 1: the bridge's ROS backend and mirage-ros-sim; roscore and rostopic for their test
   ros-core libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs

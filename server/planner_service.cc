@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/quote.h"
 #include "proto/convert/plan_request.h"
 #include "server/logging.h"
 #include "server/status_map.h"
@@ -10,11 +11,12 @@ namespace mirage::server {
 
 namespace {
 
-// A failed call, at debug level (a client's bad request is not the server's problem).
+// A failed call, at debug level (a client's bad request is not the server's problem); the
+// client's policy name cut short, as in messages.
 grpc::Status Logged(const char* method, const std::string& policy, grpc::Status status) {
   if (!status.ok() && logging::Enabled(logging::Level::kDebug)) {
     logging::Debug("request failed", {{"method", method},
-                                      {"policy", policy},
+                                      {"policy", common::QuoteForMessage(policy)},
                                       {"code", static_cast<int>(status.error_code())},
                                       {"error", status.error_message()}});
   }
@@ -36,19 +38,54 @@ std::shared_ptr<const PolicyRegistry> PlannerService::registry() const {
   return registry_;
 }
 
+namespace {
+
+// gRPC keeps a server's deadlines in whole milliseconds (rounded up from the client's
+// grpc-timeout) and reads its clock through a cache: a call counts as past its deadline only
+// when it is past it by more than that resolution, so an answer that may still reach the
+// client in time is never dropped.
+constexpr std::chrono::milliseconds kDeadlineResolution{1};
+
+bool Expired(std::chrono::system_clock::time_point deadline) {
+  return deadline != std::chrono::system_clock::time_point::max() &&
+         std::chrono::system_clock::now() > deadline + kDeadlineResolution;
+}
+
+}  // namespace
+
 grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
                                       const v1::PlanRequest& request,
+                                      std::chrono::system_clock::time_point deadline,
                                       v1::PlanResponse* response) const {
+  // An answer past its deadline is one the client no longer waits for: no planning for it.
+  // Planning itself is bounded by the request's sizes (docs/service.md), so a call that starts
+  // in time cannot keep a core long after its deadline; its late command is dropped below.
+  if (Expired(deadline)) {
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                        "the deadline had passed before planning began; nothing was planned");
+  }
+  if (request.policy().size() > kMaxPolicyNameBytes) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        absl::StrCat("policy is ", request.policy().size(),
+                                     " bytes long; a policy name has at most ", kMaxPolicyNameBytes,
+                                     " (see ListPolicies)"));
+  }
   const planning::Planner* planner = registry.Find(request.policy());
   if (planner == nullptr) {
     return grpc::Status(grpc::StatusCode::NOT_FOUND,
-                        absl::StrCat("unknown policy '", request.policy(), "'; this server has: ",
-                                     absl::StrJoin(registry.Names(), ", ")));
+                        absl::StrCat("unknown policy ", common::QuoteForMessage(request.policy()),
+                                     "; this server has: ", absl::StrJoin(registry.Names(), ", ")));
   }
   absl::StatusOr<planning::PlanInput> input = proto_convert::ToPlanInput(request);
   if (!input.ok()) return ToGrpcStatus(input.status());
   absl::StatusOr<planning::PlanOutput> output = planner->Plan(*input);
   if (!output.ok()) return ToGrpcStatus(output.status());
+  // A command ready after the deadline is not sent as if in time (gRPC resolves a server's
+  // deadlines to whole milliseconds, so a client's 1 us becomes 1 ms here).
+  if (Expired(deadline)) {
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                        "the deadline passed while planning; the command was dropped");
+  }
   proto_convert::ToPlanResponse(*output, planner->info().version, response);
   return grpc::Status::OK;
 }
@@ -61,7 +98,8 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* cont
   if (context->IsCancelled()) {
     reactor->Finish(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled"));
   } else {
-    reactor->Finish(Logged("Plan", request->policy(), PlanOnce(*registry(), *request, response)));
+    reactor->Finish(Logged("Plan", request->policy(),
+                           PlanOnce(*registry(), *request, context->deadline(), response)));
   }
   return reactor;
 }
@@ -72,8 +110,11 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* cont
 class PlannerService::StreamReactor final
     : public grpc::ServerBidiReactor<v1::PlanRequest, v1::PlanResponse> {
  public:
-  explicit StreamReactor(PlannerService* service)
-      : service_(service), scope_(&service->in_flight_), session_(&service->streams_) {
+  StreamReactor(PlannerService* service, grpc::CallbackServerContext* context)
+      : service_(service),
+        context_(context),
+        scope_(&service->in_flight_),
+        session_(&service->streams_) {
     if (const int max = service->max_streams_.load(); session_.at_start() > max) {
       Finish(Logged("PlanStream", "",
                     grpc::Status(grpc::StatusCode::UNAVAILABLE,
@@ -91,7 +132,8 @@ class PlannerService::StreamReactor final
       return;
     }
     response_.Clear();
-    grpc::Status s = service_->PlanOnce(*service_->registry(), request_, &response_);
+    grpc::Status s =
+        service_->PlanOnce(*service_->registry(), request_, context_->deadline(), &response_);
     if (!s.ok()) {
       Finish(Logged("PlanStream", request_.policy(), std::move(s)));
       return;
@@ -116,6 +158,7 @@ class PlannerService::StreamReactor final
 
  private:
   PlannerService* service_;
+  grpc::CallbackServerContext* context_;  // the call's, alive until OnDone
   CallScope scope_;
   CallScope session_;  // in streams_
   v1::PlanRequest request_;
@@ -123,8 +166,8 @@ class PlannerService::StreamReactor final
 };
 
 grpc::ServerBidiReactor<v1::PlanRequest, v1::PlanResponse>* PlannerService::PlanStream(
-    grpc::CallbackServerContext*) {
-  return new StreamReactor(this);
+    grpc::CallbackServerContext* context) {
+  return new StreamReactor(this, context);
 }
 
 grpc::Status PlannerService::Hallucinate(grpc::ServerContext* context,

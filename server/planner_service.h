@@ -2,6 +2,7 @@
 #define MIRAGE_SERVER_PLANNER_SERVICE_H_
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 
@@ -24,6 +25,10 @@ using PlannerServiceBase = v1::Planner::WithCallbackMethod_Plan<
 // started with.
 class PlannerService final : public PlannerServiceBase {
  public:
+  // The longest policy name a request may carry (model names are short; a longer one is
+  // refused before any lookup).
+  static constexpr size_t kMaxPolicyNameBytes = 128;
+
   explicit PlannerService(std::shared_ptr<const PolicyRegistry> registry);
 
   void SetRegistry(std::shared_ptr<const PolicyRegistry> registry);
@@ -65,8 +70,12 @@ class PlannerService final : public PlannerServiceBase {
  private:
   class StreamReactor;
 
-  // One cycle for 'request' against 'registry'.
+  // One cycle for 'request' against 'registry': DEADLINE_EXCEEDED without planning when
+  // 'deadline' (the call's) has passed, and instead of a command finished after it;
+  // INVALID_ARGUMENT for a policy name over
+  // kMaxPolicyNameBytes, NOT_FOUND (quoting the name cut short) for an unknown one.
   grpc::Status PlanOnce(const PolicyRegistry& registry, const v1::PlanRequest& request,
+                        std::chrono::system_clock::time_point deadline,
                         v1::PlanResponse* response) const;
 
   // Counts a call in one of the counters (in_flight_, hallucinating_, streams_) while it lives.

@@ -23,6 +23,15 @@ bool IsAddress(const std::string& address) {
   return std::stoi(port) <= 65535;
 }
 
+// The smallest quota, 16 MiB, is what gRPC 1.51 counts for 1024 robots' connections and
+// sessions (measured: docs/service.md); below it gRPC reclaims from normal service. The largest
+// (1 TiB) only catches unit mistakes.
+constexpr int64_t kMinMemoryQuotaBytes = int64_t{16} << 20;
+constexpr int64_t kMaxMemoryQuotaBytes = int64_t{1} << 40;
+// gRPC's sync server keeps a thread polling for calls; 4 leave room for it, a ListPolicies, a
+// reload and a reflection stream besides the Hallucinate calls.
+constexpr int kMinThreads = 4;
+
 absl::Status Positive(const char* field, double value) {
   if (std::isfinite(value) && value > 0.0) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrCat(field, " must be > 0 (got ", value, ")"));
@@ -64,6 +73,29 @@ absl::Status ServerSettings::Validate() const {
   if (limits.max_streams < 1 || limits.max_streams > 1000000) {
     return absl::InvalidArgumentError(
         absl::StrCat("limits.max_streams must be in [1, 1000000] (got ", limits.max_streams, ")"));
+  }
+  if (limits.memory_quota_bytes < kMinMemoryQuotaBytes ||
+      limits.memory_quota_bytes > kMaxMemoryQuotaBytes) {
+    return absl::InvalidArgumentError(absl::StrCat("limits.memory_quota_bytes must be in [",
+                                                   kMinMemoryQuotaBytes, ", ", kMaxMemoryQuotaBytes,
+                                                   "] (got ", limits.memory_quota_bytes, ")"));
+  }
+  if (limits.memory_quota_bytes < 4 * int64_t{limits.max_message_bytes}) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "limits.memory_quota_bytes (", limits.memory_quota_bytes,
+        ") must be at least 4 * limits.max_message_bytes (", 4 * int64_t{limits.max_message_bytes},
+        "): a few messages of the largest size must fit"));
+  }
+  if (limits.max_threads < kMinThreads || limits.max_threads > 100000) {
+    return absl::InvalidArgumentError(absl::StrCat("limits.max_threads must be in [", kMinThreads,
+                                                   ", 100000] (got ", limits.max_threads, ")"));
+  }
+  if (limits.max_threads < limits.max_concurrent_hallucinate + kMinThreads) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "limits.max_threads (", limits.max_threads, ") must be at least ", kMinThreads,
+        " more than limits.max_concurrent_hallucinate (", limits.max_concurrent_hallucinate,
+        "): each Hallucinate computing holds a thread, and the other synchronous methods need "
+        "theirs"));
   }
   if (limits.max_hallucinate_configurations < 1 || limits.max_hallucinate_configurations > 4096) {
     return absl::InvalidArgumentError("limits.max_hallucinate_configurations must be in [1, 4096]");
@@ -112,6 +144,8 @@ absl::StatusOr<ServerSettings> ParseServerConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(l, max_hallucinate_samples, c.limits.max_hallucinate_samples);
   MIRAGE_APPLY(l, max_concurrent_hallucinate, c.limits.max_concurrent_hallucinate);
   MIRAGE_APPLY(l, max_streams, c.limits.max_streams);
+  MIRAGE_APPLY(l, memory_quota_bytes, c.limits.memory_quota_bytes);
+  MIRAGE_APPLY(l, max_threads, c.limits.max_threads);
   MIRAGE_APPLY(m.metrics(), address, c.metrics_address);
   MIRAGE_APPLY(m.log(), level, c.log_level);
   if (m.log().format() == pb::LogConfig::FORMAT_JSON) {

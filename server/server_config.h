@@ -1,6 +1,7 @@
 #ifndef MIRAGE_SERVER_SERVER_CONFIG_H_
 #define MIRAGE_SERVER_SERVER_CONFIG_H_
 
+#include <cstdint>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -40,6 +41,11 @@ struct ServerSettings {
     int max_hallucinate_samples = 64;
     int max_concurrent_hallucinate = 1;
     int max_streams = 1024;  // PlanStream sessions at once, server-wide
+    // gRPC's ResourceQuota (grpc::ResourceQuota on the ServerBuilder): the memory gRPC may
+    // account for all connections and calls together, and the threads of the synchronous
+    // methods.
+    int64_t memory_quota_bytes = int64_t{128} << 20;
+    int max_threads = 16;
   } limits;
 
   std::string metrics_address;  // empty: no /metrics

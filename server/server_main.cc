@@ -171,6 +171,8 @@ int Run(const Flags& flags) {
        {"policies", static_cast<int64_t>((*registry)->Names().size())},
        {"tls", settings->tls.enabled() ? (settings->tls.mutual() ? "mutual" : "server") : "off"},
        {"models", settings->models_dir},
+       {"memory_quota_bytes", settings->limits.memory_quota_bytes},
+       {"max_threads", static_cast<int64_t>(settings->limits.max_threads)},
        {"version", mirage::kMirageVersion}});
 
   sigset_t signals;

@@ -1,6 +1,7 @@
 #include "server/transport.h"
 
 #include <grpc/grpc.h>
+#include <grpcpp/resource_quota.h>
 #include <grpcpp/security/server_credentials.h>
 
 #include <algorithm>
@@ -66,6 +67,12 @@ void ApplyTransportSettings(const ServerSettings& settings, grpc::ServerBuilder*
                               Millis(k.min_client_ping_interval_s));
   // The server's own keepalive pings are not limited by how much data flows.
   builder->AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  // The bound on what a flood of connections and calls can make gRPC allocate, and on the
+  // threads of the synchronous methods. The builder keeps a reference to the quota.
+  grpc::ResourceQuota quota("mirage-server");
+  quota.Resize(static_cast<size_t>(settings.limits.memory_quota_bytes));
+  quota.SetMaxThreads(settings.limits.max_threads);
+  builder->SetResourceQuota(quota);
   if (k.max_connection_age_s > 0.0) {
     builder->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, Millis(k.max_connection_age_s));
     builder->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS,

@@ -17,7 +17,8 @@ namespace mirage::server {
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
     const ServerSettings::Tls& tls);
 
-// Message size, concurrent streams and keepalive settings on 'builder'.
+// Message size, concurrent streams and keepalive settings on 'builder', and gRPC's
+// ResourceQuota (limits.memory_quota_bytes, limits.max_threads).
 void ApplyTransportSettings(const ServerSettings& settings, grpc::ServerBuilder* builder);
 
 }  // namespace mirage::server

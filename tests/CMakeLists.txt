@@ -26,6 +26,7 @@ endfunction()
 mirage_test(rng_test core/common/rng_test.cc DEPS mirage::common)
 mirage_test(crc32c_test core/common/crc32c_test.cc DEPS mirage::common)
 mirage_test(atomic_file_test core/common/atomic_file_test.cc DEPS mirage::common)
+mirage_test(quote_test core/common/quote_test.cc DEPS mirage::common)
 mirage_test(pose_test core/geometry/pose_test.cc DEPS mirage::geometry)
 mirage_test(ray_cast_test core/geometry/ray_cast_test.cc DEPS mirage::geometry)
 mirage_test(beam_fan_test core/geometry/beam_fan_test.cc DEPS mirage::geometry)
@@ -53,6 +54,9 @@ mirage_test(barn_world_test core/sim/barn_world_test.cc DEPS mirage::sim)
 mirage_test(barn_metric_test core/sim/barn_metric_test.cc DEPS mirage::sim)
 mirage_test(lidar_simulator_test core/sim/lidar_simulator_test.cc DEPS mirage::sim)
 mirage_test(episode_test core/sim/episode_test.cc DEPS mirage::sim)
+if(MIRAGE_WITH_PHYSICS)
+  mirage_test(physics_robot_test core/sim/physics_robot_test.cc DEPS mirage::physics mirage::sim)
+endif()
 mirage_test(occupancy_grid_test core/navigation/occupancy_grid_test.cc DEPS mirage::navigation)
 mirage_test(grid_planner_test core/navigation/grid_planner_test.cc DEPS mirage::navigation)
 mirage_test(grid_planner_clearance_test core/navigation/grid_planner_clearance_test.cc
@@ -100,9 +104,10 @@ add_dependencies(hallucinate_end_to_end_test mirage-server)
 # The server's config, logging, reload/admin, deadlines, TLS, metrics, and client-side load
 # balancing over two servers.
 mirage_test(server_config_test server/server_config_test.cc DEPS mirage::server_lib)
+mirage_test(far_goal_test server/far_goal_test.cc DEPS mirage::server_lib)
 mirage_test(logging_test server/logging_test.cc DEPS mirage::logging)
 foreach(t server_admin_end_to_end_test tls_end_to_end_test
-         metrics_end_to_end_test load_balancing_end_to_end_test)
+         metrics_end_to_end_test load_balancing_end_to_end_test bounded_requests_end_to_end_test)
   mirage_test(${t} server/${t}.cc DEPS mirage::grpc_api mirage::grpc_health mirage::service_client)
   target_compile_definitions(${t} PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
   add_dependencies(${t} mirage-server)
@@ -114,6 +119,13 @@ mirage_test(stream_limits_end_to_end_test server/stream_limits_end_to_end_test.c
 target_compile_definitions(stream_limits_end_to_end_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(stream_limits_end_to_end_test mirage-server)
+# gRPC's ResourceQuota (limits.memory_quota_bytes, limits.max_threads) under a flood of
+# connections: other clients keep being served, the server's memory and threads stay bounded.
+mirage_test(connection_flood_end_to_end_test server/connection_flood_end_to_end_test.cc
+            DEPS mirage::grpc_api)
+target_compile_definitions(connection_flood_end_to_end_test
+                           PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
+add_dependencies(connection_flood_end_to_end_test mirage-server)
 
 # The server's Prometheus metrics: registry and families, the /metrics endpoint over real sockets,
 # and the interceptor inside a real in-process gRPC server.
@@ -147,9 +159,19 @@ add_test(NAME python_client
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples/python_client_test.sh
                  $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models)
 set_tests_properties(python_client PROPERTIES TIMEOUT 120)
+# Plan calls with "grpc-timeout: 1u" over raw HTTP/2 (Debian's python3-hyperframe and hpack):
+# an expired deadline gets DEADLINE_EXCEEDED, never a command.
+add_test(NAME raw_deadline
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/server/raw_deadline_test.sh
+                 $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models)
+set_tests_properties(raw_deadline PROPERTIES TIMEOUT 120)
 
 # The robot bridge.
 mirage_test(bridge_config_test bridge/bridge_config_test.cc DEPS mirage::bridge_core)
+# The control loop against a scripted robot and link (its statistics in constant memory), and
+# its latency histogram.
+mirage_test(control_loop_test bridge/control_loop_test.cc DEPS mirage::bridge_core)
+mirage_test(latency_histogram_test bridge/latency_histogram_test.cc DEPS mirage::bridge_core)
 mirage_test(bridge_end_to_end_test bridge/bridge_end_to_end_test.cc
             DEPS mirage::bridge_core mirage::bridge_link mirage::bridge_sim mirage::eval
                  mirage::planning mirage::proto_convert)

@@ -15,6 +15,7 @@
 #include "client/commands/commands.h"
 #include "client/commands/server_options.h"
 #include "client/service/channel.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
 
 namespace mirage::client {
@@ -25,8 +26,10 @@ struct BenchOptions {
   std::string policy = "hlsd-1.0";
   int concurrency = 1;
   int connections = 1;
-  int64_t count = 0;       // 0: run for 'duration'
-  double duration = 10.0;  // s
+  int64_t count = 0;          // 0: run for 'duration'
+  double duration = 10.0;     // s
+  std::string rpc = "plan";   // "plan" or "check" (grpc.health.v1.Health/Check)
+  bool policy_given = false;  // -p on the command line: a Check names that policy
   bool stream = false;
   double timeout = 1.0;  // per request, s
   bool json = false;
@@ -78,32 +81,61 @@ const char* CodeName(grpc::StatusCode c) {
   }
 }
 
-int RunBench(const BenchOptions& o) {
-  std::vector<std::unique_ptr<v1::Planner::Stub>> stubs;
+// Opens 'o.connections' channels (distinct channel ids: distinct connections) and a stub of
+// 'Service' on each; false (with the message printed) when a channel cannot be made.
+template <typename Service>
+bool MakeStubs(const BenchOptions& o, std::vector<std::unique_ptr<typename Service::Stub>>* stubs) {
   for (int k = 0; k < o.connections; ++k) {
-    // Distinct channel ids: distinct connections.
     absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = MakeChannel(o.server, k + 1);
     if (!channel.ok()) {
       std::fprintf(stderr, "mirage bench: %s\n", std::string(channel.status().message()).c_str());
-      return 2;
+      return false;
     }
-    stubs.push_back(v1::Planner::NewStub(*channel));
+    stubs->push_back(Service::NewStub(*channel));
   }
-  const v1::PlanRequest request = BenchRequest(o.policy);
-  std::vector<v1::Planner::Stub*> stub_ptrs;
-  for (const auto& stub : stubs) stub_ptrs.push_back(stub.get());
+  return true;
+}
+
+template <typename Stub>
+std::vector<Stub*> Pointers(const std::vector<std::unique_ptr<Stub>>& stubs) {
+  std::vector<Stub*> out;
+  for (const auto& stub : stubs) out.push_back(stub.get());
+  return out;
+}
+
+int RunBench(const BenchOptions& o) {
+  const bool check = o.rpc == "check";
+  if (check && o.stream) {
+    std::fprintf(stderr,
+                 "mirage bench: --stream is PlanStream's; the health Check is unary only "
+                 "(compare PlanStream with unary Checks at the same -c and --connections)\n");
+    return 2;
+  }
   LoadSpec spec;
   spec.concurrency = o.concurrency;
   spec.count = o.count;
   spec.duration_s = o.duration;
   spec.stream = o.stream;
   spec.timeout_s = o.timeout;
-  LoadResult result = RunLoad(spec, stub_ptrs, request);
+  LoadResult result;
+  // The service a Check names: the whole server (""), or the policy given with -p.
+  const std::string service = check ? (o.policy_given ? o.policy : "") : o.policy;
+  if (check) {
+    std::vector<std::unique_ptr<grpc::health::v1::Health::Stub>> stubs;
+    if (!MakeStubs<grpc::health::v1::Health>(o, &stubs)) return 2;
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(service);
+    result = RunLoad(spec, Pointers(stubs), request);
+  } else {
+    std::vector<std::unique_ptr<v1::Planner::Stub>> stubs;
+    if (!MakeStubs<v1::Planner>(o, &stubs)) return 2;
+    result = RunLoad(spec, Pointers(stubs), BenchRequest(o.policy));
+  }
   std::vector<double>& all = result.latency_us;
   const std::map<grpc::StatusCode, int64_t>& codes = result.codes;
   const double total_s = result.total_s;
   std::sort(all.begin(), all.end());
-  int64_t count = 0;
+  int64_t count = result.not_serving;
   for (const auto& [c, n] : codes) count += n;
   auto pct = [&all](double p) {
     if (all.empty()) return 0.0;
@@ -120,17 +152,24 @@ int RunBench(const BenchOptions& o) {
     for (const auto& [c, n] : codes) {
       code_json += absl::StrFormat("%s\"%s\": %d", code_json.empty() ? "" : ", ", CodeName(c), n);
     }
+    if (result.not_serving > 0) {
+      code_json += absl::StrFormat("%s\"NOT_SERVING\": %d", code_json.empty() ? "" : ", ",
+                                   result.not_serving);
+    }
     absl::PrintF(
-        "{\"policy\": \"%s\", \"mode\": \"%s\", \"concurrency\": %d, \"connections\": %d, "
-        "\"count\": %d, \"ok\": %d, \"total_s\": %.3f, \"qps\": %.1f, \"mean_us\": %.1f, "
-        "\"p50_us\": %.1f, \"p90_us\": %.1f, \"p99_us\": %.1f, \"max_us\": %.1f, "
-        "\"codes\": {%s}}\n",
-        o.policy, o.stream ? "stream" : "unary", o.concurrency, o.connections, count,
+        "{\"rpc\": \"%s\", \"policy\": \"%s\", \"mode\": \"%s\", \"concurrency\": %d, "
+        "\"connections\": %d, \"count\": %d, \"ok\": %d, \"total_s\": %.3f, \"qps\": %.1f, "
+        "\"mean_us\": %.1f, \"p50_us\": %.1f, \"p90_us\": %.1f, \"p99_us\": %.1f, "
+        "\"max_us\": %.1f, \"codes\": {%s}}\n",
+        o.rpc, service, o.stream ? "stream" : "unary", o.concurrency, o.connections, count,
         static_cast<int64_t>(all.size()), total_s, qps, mean, pct(50), pct(90), pct(99),
         all.empty() ? 0.0 : all.back(), code_json);
   } else {
-    std::printf("Summary (%s, policy %s, %d workers on %d connections):\n",
-                o.stream ? "PlanStream" : "unary Plan", o.policy.c_str(), o.concurrency,
+    const std::string what =
+        check ? (service.empty() ? "health Check of the server"
+                                 : absl::StrFormat("health Check of policy %s", service))
+              : absl::StrFormat("%s, policy %s", o.stream ? "PlanStream" : "unary Plan", service);
+    std::printf("Summary (%s, %d workers on %d connections):\n", what.c_str(), o.concurrency,
                 o.connections);
     std::printf("  Count:        %lld\n", static_cast<long long>(count));
     std::printf("  Total:        %.2f s\n", total_s);
@@ -145,8 +184,14 @@ int RunBench(const BenchOptions& o) {
     for (const auto& [c, n] : codes) {
       std::printf("  [%s]  %lld responses\n", CodeName(c), static_cast<long long>(n));
     }
+    if (result.not_serving > 0) {
+      std::printf("  [OK, NOT_SERVING]  %lld responses\n",
+                  static_cast<long long>(result.not_serving));
+    }
   }
-  return codes.size() == 1 && codes.count(grpc::StatusCode::OK) == 1 ? 0 : 1;
+  const bool all_ok =
+      result.not_serving == 0 && codes.size() == 1 && codes.count(grpc::StatusCode::OK) == 1;
+  return all_ok ? 0 : 1;
 }
 
 }  // namespace
@@ -156,10 +201,22 @@ void RegisterBench(CLI::App* app, int* exit_code) {
       "bench",
       "Load generator for a planning server: concurrent workers send Plan requests (unary, or\n"
       "one PlanStream session each) for a duration or a count, then report count, QPS,\n"
-      "latency percentiles and the status codes (ghz-style). Exits 1 if any request failed");
+      "latency percentiles and the status codes (ghz-style). With --rpc check the same workers\n"
+      "send the standard grpc.health.v1.Health/Check instead, a trivial call: gRPC's own floor\n"
+      "on this machine, to read the Plan figures against. Exits 1 if any request failed (for a\n"
+      "Check: any answer not SERVING too)");
   auto o = std::make_shared<BenchOptions>();
   AddServerOptions(cmd, &o->server);
-  cmd->add_option("-p,--policy", o->policy, "Policy name")->capture_default_str();
+  CLI::Option* policy =
+      cmd->add_option("-p,--policy", o->policy,
+                      "Policy name (with --rpc check: the policy whose health is checked; "
+                      "not given, the whole server's)")
+          ->capture_default_str();
+  cmd->add_option("--rpc", o->rpc,
+                  "The call to send: 'plan' (Plan or PlanStream), or 'check' (unary "
+                  "grpc.health.v1.Health/Check, the same report)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"plan", "check"}));
   cmd->add_option("-c,--concurrency", o->concurrency,
                   "Workers, each with one request (or one stream session) in flight")
       ->capture_default_str()
@@ -173,11 +230,15 @@ void RegisterBench(CLI::App* app, int* exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(0.1, 86400.0))
       ->excludes(n);
-  cmd->add_flag("--stream", o->stream, "Use PlanStream sessions instead of unary Plan");
+  cmd->add_flag("--stream", o->stream,
+                "Use PlanStream sessions instead of unary Plan (not with --rpc check)");
   cmd->add_option("--timeout", o->timeout, "Deadline per unary request, seconds")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "One JSON object instead of the report");
-  cmd->callback([o, exit_code] { *exit_code = RunBench(*o); });
+  cmd->callback([o, policy, exit_code] {
+    o->policy_given = policy->count() > 0;
+    *exit_code = RunBench(*o);
+  });
 }
 
 }  // namespace mirage::client

@@ -3,6 +3,8 @@
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
+#include <utility>
+#include <vector>
 
 namespace mirage::client {
 namespace {
@@ -48,10 +50,43 @@ double MicrosSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
-// Unary Plan calls one after another; each completion issues the next.
+// The unary RPCs a worker can send: the stub, messages and callback call of each, and whether
+// an OK answer counts as a success.
+struct PlanRpc {
+  using Stub = v1::Planner::Stub;
+  using Request = v1::PlanRequest;
+  using Response = v1::PlanResponse;
+  template <typename Done>
+  static void Call(Stub* stub, grpc::ClientContext* context, const Request* request,
+                   Response* response, Done&& done) {
+    stub->async()->Plan(context, request, response, std::forward<Done>(done));
+  }
+  static bool Serving(const Response&) { return true; }
+};
+
+struct CheckRpc {
+  using Stub = grpc::health::v1::Health::Stub;
+  using Request = grpc::health::v1::HealthCheckRequest;
+  using Response = grpc::health::v1::HealthCheckResponse;
+  template <typename Done>
+  static void Call(Stub* stub, grpc::ClientContext* context, const Request* request,
+                   Response* response, Done&& done) {
+    stub->async()->Check(context, request, response, std::forward<Done>(done));
+  }
+  static bool Serving(const Response& r) {
+    return r.status() == grpc::health::v1::HealthCheckResponse::SERVING;
+  }
+};
+
+// Unary calls one after another; each completion issues the next.
+template <typename Rpc>
 class UnaryWorker {
  public:
-  UnaryWorker(Run* run, v1::Planner::Stub* stub, const v1::PlanRequest& request, LoadResult* out)
+  using Stub = typename Rpc::Stub;
+  using Request = typename Rpc::Request;
+  using Response = typename Rpc::Response;
+
+  UnaryWorker(Run* run, Stub* stub, const Request& request, LoadResult* out)
       : run_(run), stub_(stub), request_(request), out_(out) {}
 
   void Next() {
@@ -65,20 +100,24 @@ class UnaryWorker {
         std::chrono::microseconds(static_cast<int64_t>(run_->spec().timeout_s * 1e6)));
     response_.Clear();
     t0_ = Clock::now();
-    stub_->async()->Plan(context_.get(), &request_, &response_, [this](grpc::Status s) {
-      ++out_->codes[s.error_code()];
-      if (s.ok()) out_->latency_us.push_back(MicrosSince(t0_));
+    Rpc::Call(stub_, context_.get(), &request_, &response_, [this](grpc::Status s) {
+      if (s.ok() && !Rpc::Serving(response_)) {
+        ++out_->not_serving;
+      } else {
+        ++out_->codes[s.error_code()];
+        if (s.ok()) out_->latency_us.push_back(MicrosSince(t0_));
+      }
       Next();
     });
   }
 
  private:
   Run* run_;
-  v1::Planner::Stub* stub_;
-  const v1::PlanRequest& request_;
+  Stub* stub_;
+  const Request& request_;
   LoadResult* out_;
   std::unique_ptr<grpc::ClientContext> context_;
-  v1::PlanResponse response_;
+  Response response_;
   Clock::time_point t0_;
 };
 
@@ -147,32 +186,50 @@ class StreamWorker final : public grpc::ClientBidiReactor<v1::PlanRequest, v1::P
   bool finished_ = false;
 };
 
+// Starts one worker per spec.concurrency with 'start(worker, stub, out)', waits for them all
+// and merges what they saw.
+template <typename Stub, typename Start>
+LoadResult Drive(const LoadSpec& spec, const std::vector<Stub*>& stubs, Start start) {
+  const size_t n = static_cast<size_t>(spec.concurrency);
+  std::vector<LoadResult> results(n);
+  Run run(spec, spec.concurrency);
+  const Clock::time_point start_time = Clock::now();
+  for (size_t w = 0; w < n; ++w) start(&run, stubs[w % stubs.size()], &results[w]);
+  run.Wait();
+  LoadResult all;
+  all.total_s = std::chrono::duration<double>(Clock::now() - start_time).count();
+  for (const LoadResult& r : results) {
+    all.latency_us.insert(all.latency_us.end(), r.latency_us.begin(), r.latency_us.end());
+    for (const auto& [c, k] : r.codes) all.codes[c] += k;
+    all.not_serving += r.not_serving;
+  }
+  return all;
+}
+
+template <typename Rpc>
+LoadResult DriveUnary(const LoadSpec& spec, const std::vector<typename Rpc::Stub*>& stubs,
+                      const typename Rpc::Request& request) {
+  std::vector<std::unique_ptr<UnaryWorker<Rpc>>> workers;
+  workers.reserve(static_cast<size_t>(spec.concurrency));
+  return Drive(spec, stubs, [&](Run* run, typename Rpc::Stub* stub, LoadResult* out) {
+    workers.push_back(std::make_unique<UnaryWorker<Rpc>>(run, stub, request, out));
+    workers.back()->Next();
+  });
+}
+
 }  // namespace
 
 LoadResult RunLoad(const LoadSpec& spec, const std::vector<v1::Planner::Stub*>& stubs,
                    const v1::PlanRequest& request) {
-  const size_t n = static_cast<size_t>(spec.concurrency);
-  std::vector<LoadResult> results(n);
-  Run run(spec, spec.concurrency);
-  std::vector<std::unique_ptr<UnaryWorker>> unary;
-  const Clock::time_point start = Clock::now();
-  for (size_t w = 0; w < n; ++w) {
-    v1::Planner::Stub* stub = stubs[w % stubs.size()];
-    if (spec.stream) {
-      StreamWorker::Open(&run, stub, &request, &results[w]);
-    } else {
-      unary.push_back(std::make_unique<UnaryWorker>(&run, stub, request, &results[w]));
-      unary.back()->Next();
-    }
-  }
-  run.Wait();
-  LoadResult all;
-  all.total_s = std::chrono::duration<double>(Clock::now() - start).count();
-  for (const LoadResult& r : results) {
-    all.latency_us.insert(all.latency_us.end(), r.latency_us.begin(), r.latency_us.end());
-    for (const auto& [c, k] : r.codes) all.codes[c] += k;
-  }
-  return all;
+  if (!spec.stream) return DriveUnary<PlanRpc>(spec, stubs, request);
+  return Drive(spec, stubs, [&request](Run* run, v1::Planner::Stub* stub, LoadResult* out) {
+    StreamWorker::Open(run, stub, &request, out);
+  });
+}
+
+LoadResult RunLoad(const LoadSpec& spec, const std::vector<grpc::health::v1::Health::Stub*>& stubs,
+                   const grpc::health::v1::HealthCheckRequest& request) {
+  return DriveUnary<CheckRpc>(spec, stubs, request);
 }
 
 }  // namespace mirage::client

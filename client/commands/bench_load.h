@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
 
 namespace mirage::client {
@@ -26,6 +27,9 @@ struct LoadSpec {
 struct LoadResult {
   std::vector<double> latency_us;
   std::map<grpc::StatusCode, int64_t> codes;
+  // Health Checks answered OK whose status was not SERVING: failures, not in 'codes' or
+  // 'latency_us'. Always 0 for Plan.
+  int64_t not_serving = 0;
   double total_s = 0.0;
 };
 
@@ -37,6 +41,12 @@ struct LoadResult {
 // is counted and replaced by a new one.
 LoadResult RunLoad(const LoadSpec& spec, const std::vector<v1::Planner::Stub*>& stubs,
                    const v1::PlanRequest& request);
+
+// The same workers sending the standard grpc.health.v1.Health/Check (unary only:
+// 'spec.stream' must be false), so a Plan figure can be read against gRPC's own cost of a
+// trivial call on the same machine, through the same client code.
+LoadResult RunLoad(const LoadSpec& spec, const std::vector<grpc::health::v1::Health::Stub*>& stubs,
+                   const grpc::health::v1::HealthCheckRequest& request);
 
 }  // namespace mirage::client
 

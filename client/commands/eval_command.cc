@@ -15,6 +15,9 @@
 #include <thread>
 #include <vector>
 
+#if MIRAGE_WITH_PHYSICS
+#include "core/sim/physics_model.h"
+#endif
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -281,6 +284,15 @@ int RunEval(const EvalOptions& o) {
   eval::ClosedLoopConfig config;
   config.global_path = !o.no_global_path;
   config.max_speed = o.max_speed;
+  if (o.sim == "physics") {
+#if MIRAGE_WITH_PHYSICS
+    config.episode.robot_model = sim::PhysicsModelFactory(sim::JackalConfig{});
+#else
+    return ReportError("eval", absl::FailedPreconditionError(
+                                   "--sim physics: this mirage was built without the physics "
+                                   "simulator (MIRAGE_WITH_PHYSICS=OFF)"));
+#endif
+  }
   absl::StatusOr<navigation::NavigatorConfig> navigator =
       proto_convert::LoadNavigationConfig(o.navigation_config, config.navigator);
   if (!navigator.ok()) return ReportError("eval", navigator.status());
@@ -375,6 +387,11 @@ void RegisterEval(CLI::App* app, int* exit_code) {
   cmd->add_option("--out,-o", options->out, "Output folder (one subfolder per policy)")->required();
   cmd->add_flag("--no-global-path", options->no_global_path,
                 "Send the goal only, not the navigator's global path");
+  cmd->add_option("--sim", options->sim,
+                  "The robot model: kinematic (a unicycle that follows every command; default) "
+                  "or physics (the MuJoCo Jackal: skid-steer slip, torque limits, drifting "
+                  "odometry, contacts of chassis and wheels)")
+      ->check(CLI::IsMember({"kinematic", "physics"}));
   cmd->add_option("--max-speed", options->max_speed,
                   "Speed cap sent with every request, m/s (0: the planner's own)")
       ->check(CLI::Range(0.0, 10.0));

@@ -27,8 +27,9 @@ struct EvalOptions {
   std::string out;
   bool no_global_path = false;
   double max_speed = 0.0;
-  bool pictures = false;     // always draw pictures
-  bool no_pictures = false;  // never (neither: when at most kAutoPictureWorlds worlds)
+  std::string sim = "kinematic";  // the robot model: "kinematic" or "physics" (MuJoCo)
+  bool pictures = false;          // always draw pictures
+  bool no_pictures = false;       // never (neither: when at most kAutoPictureWorlds worlds)
   bool quiet = false;
 };
 

@@ -16,8 +16,7 @@ absl::Status LidarSpec::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("lidar beams must be in [1, 100000], got ", beams));
   }
-  if (!std::isfinite(angle_min) || !std::isfinite(angle_increment) ||
-      !(angle_increment > 0.0 || beams == 1)) {
+  if (!std::isfinite(angle_min) || !std::isfinite(angle_increment) || !(angle_increment > 0.0)) {
     return absl::InvalidArgumentError(
         absl::StrCat("lidar angles must be finite with a positive increment, got angle_min ",
                      angle_min, " angle_increment ", angle_increment));
@@ -25,10 +24,12 @@ absl::Status LidarSpec::Validate() const {
   // No LiDAR resolves finer than a microradian (100000 beams over a full turn are 63 urad
   // apart), and a sensor's first beam is within a turn of its x axis. Beyond those, beam index
   // arithmetic (angle / increment) leaves the range of int: the model_file fuzzer found a model
-  // whose layout had an increment of 1e-262 rad.
-  if (beams > 1 && angle_increment < kMinAngleIncrement) {
-    return absl::InvalidArgumentError(absl::StrCat("lidar angle_increment must be at least ",
-                                                   kMinAngleIncrement, " rad, got ",
+  // whose layout had an increment of 1e-262 rad. The bounds hold for one beam too (its
+  // increment is its width, which the resamplers divide by): a one-beam scan 3e-12 rad wide
+  // made the resampler loop for minutes.
+  if (angle_increment < kMinAngleIncrement || angle_increment > 2.0 * M_PI + 1e-9) {
+    return absl::InvalidArgumentError(absl::StrCat("lidar angle_increment must be in [",
+                                                   kMinAngleIncrement, ", 2 pi] rad, got ",
                                                    angle_increment));
   }
   if (std::abs(angle_min) > 2.0 * M_PI + 1e-9) {
@@ -44,8 +45,14 @@ absl::Status LidarSpec::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat(
         "lidar ranges need 0 <= range_min < range_max, got ", range_min, " .. ", range_max));
   }
-  if (!std::isfinite(mount.x) || !std::isfinite(mount.y) || !std::isfinite(mount.yaw)) {
-    return absl::InvalidArgumentError("lidar mount pose must be finite");
+  // The mount is a place on the robot: within kMaxMountOffset of its base and a turn of its
+  // heading (a yaw of 1e17 rad points every beam the same way in double arithmetic).
+  if (!(std::abs(mount.x) <= kMaxMountOffset && std::abs(mount.y) <= kMaxMountOffset &&
+        std::abs(mount.yaw) <= 2.0 * M_PI + 1e-9)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("lidar mount pose must be finite, within ", kMaxMountOffset,
+                     " m of the robot's base and a turn of its heading, got (", mount.x, ", ",
+                     mount.y, ", ", mount.yaw, ")"));
   }
   return absl::OkStatus();
 }

@@ -25,10 +25,12 @@ struct LidarSpec {
   // scan can be flipped left-right (the flip augmentation needs it).
   bool IsMirrorSymmetric(double tolerance = 1e-9) const;
   // InvalidArgument with the reason unless the layout is usable (1 to 100000 beams, angle_min
-  // within [-2 pi, 2 pi], an increment of at least kMinAngleIncrement when beams > 1, coverage
-  // within 2 pi, 0 <= range_min < range_max, finite mount).
+  // within [-2 pi, 2 pi], an increment in [kMinAngleIncrement, 2 pi] - one beam too - coverage
+  // within 2 pi, 0 <= range_min < range_max, a mount within kMaxMountOffset of the base and a
+  // yaw within [-2 pi, 2 pi]).
   absl::Status Validate() const;
   static constexpr double kMinAngleIncrement = 1e-6;  // radians
+  static constexpr double kMaxMountOffset = 100.0;    // metres
 
   // The Hokuyo UST-10LX of the Jackal (720 beams over 270 degrees), clipped at 'range_max'.
   static LidarSpec Ust10lx(double range_max = 2.5);

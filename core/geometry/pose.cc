@@ -1,11 +1,22 @@
 #include "core/geometry/pose.h"
 
+#include <algorithm>
+
 namespace mirage::geometry {
 
 double NormalizeAngle(double a) {
   if (a > -M_PI && a <= M_PI) return a;  // the common case, without a libm call
   a = std::remainder(a, 2.0 * M_PI);     // [-pi, pi]
   return a <= -M_PI ? a + 2.0 * M_PI : a;
+}
+
+Vec2 ClampNorm(Vec2 p, double radius) {
+  const double m = std::max(std::abs(p.x), std::abs(p.y));
+  if (!(m > 0.5 * radius)) return p;  // |p| <= sqrt(2) m <= radius: no square can overflow
+  const Vec2 u{p.x / m, p.y / m};     // one coordinate is +-1: |u| in [1, sqrt(2)]
+  const double n = u.Norm();
+  if (m * n <= radius) return p;
+  return u * (radius / n);
 }
 
 Vec2 Pose2::Rotate(Vec2 d) const {

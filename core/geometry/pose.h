@@ -23,6 +23,12 @@ struct Vec2 {
 // Wraps an angle to (-pi, pi].
 double NormalizeAngle(double a);
 
+// 'p' when |p| <= radius, else the point at 'radius' in p's direction ('radius' > 0). Exact
+// in direction for every finite 'p', however large: it is scaled by its larger coordinate
+// before any square is taken, so nothing overflows (Norm() of a point 1e200 m away is inf).
+// Requests bring coordinates of any size; this is how they become metre-scale.
+Vec2 ClampNorm(Vec2 p, double radius);
+
 // A planar pose: position (metres) and heading 'yaw' (radians, counter-clockwise from +x).
 // As a transform it maps points from its own frame into the parent frame.
 struct Pose2 {

@@ -54,12 +54,15 @@ class GridPlanner {
   // The cheapest path (8-connected without cutting lethal corners, octile heuristic, then
   // shortened by straight segments that cost no more than the grid path they replace, and
   // resampled every path_spacing) from 'start' to 'goal' (odometry frame); the first point is
-  // 'start', the last 'goal'. A start inside lethal space is allowed (the search leaves it by
-  // the cheapest way, lethal cells costing extra by depth). A goal outside the window is reached
-  // through the window border cell (on a side that faces the goal) that the search finds
-  // cheapest to the goal, the rest a straight line. NotFound when no path exists (also when the
-  // goal's cell is lethal); InvalidArgument for a start outside the window, non-finite points,
-  // or an inflation radius over 150 cells.
+  // 'start', the last 'goal' (or the point standing for it, below). A start inside lethal space is
+  // allowed (the search leaves it by the cheapest way, lethal cells costing extra by depth). A goal
+  // outside the window is reached through the window border cell (on a side that faces the goal)
+  // that the search finds cheapest to the goal, the rest a straight line. A goal farther than four
+  // window sides from the start is planned for as the point at that distance in its direction, and
+  // the path ends there: its length, and so the work, is bounded by the window whatever the goal
+  // (every finite goal is valid). NotFound when no path exists (also when the goal's cell is
+  // lethal); InvalidArgument for a start outside the window, non-finite points, or an inflation
+  // radius over 150 cells.
   absl::StatusOr<std::vector<geometry::Vec2>> Plan(const OccupancyGrid& grid, geometry::Vec2 start,
                                                    geometry::Vec2 goal);
   // The same into '*path' (replaced; its capacity is reused, so a warm planner allocates

@@ -8,7 +8,6 @@
 
 #include "absl/strings/str_cat.h"
 
-long g_visits = 0;
 namespace mirage::navigation {
 namespace {
 

@@ -1,6 +1,7 @@
 #include "core/planning/dwa_planner.h"
 
 #include "core/planning/dwa_geometry.h"
+#include "core/planning/local_goal.h"
 
 #include <algorithm>
 #include <cassert>
@@ -24,7 +25,6 @@ using dwa_internal::FiniteNonNegative;
 using dwa_internal::FinitePositive;
 using dwa_internal::FootprintTest;
 using dwa_internal::kClusterRadius;
-using dwa_internal::kInf;
 using dwa_internal::kMaxCells;
 using dwa_internal::kMaxSamplesPerAxis;
 using dwa_internal::kMaxSteps;
@@ -133,23 +133,17 @@ absl::StatusOr<PlanOutput> DwaPlanner::Plan(const PlanInput& input) const {
     return std::move(out);
   };
 
-  // The local goal: the first path point (from the one nearest the robot on) at least
-  // local_goal_distance away, the path's end when none is, or the goal without a path.
-  const std::vector<Vec2>& path = input.global_path;
-  size_t path_first = 0, path_last = 0;
-  Vec2 local_goal = input.goal;
+  // The local goal: the first point of the path ahead (from the one nearest the robot on) at
+  // least local_goal_distance away, the path's end when none is, or the goal without a path.
+  // Both within the planning reach (local_goal.h): a far goal is a direction.
+  const std::vector<Vec2> path = PathAhead(input.global_path);
+  const Vec2 goal = WithinReach(input.goal);
+  size_t path_last = 0;
+  Vec2 local_goal = goal;
   if (!path.empty()) {
-    double nearest = kInf;
-    for (size_t i = 0; i < path.size(); ++i) {
-      const double d = path[i].SquaredNorm();
-      if (d < nearest) {
-        nearest = d;
-        path_first = i;
-      }
-    }
     path_last = path.size() - 1;
     const double lgd2 = cfg.local_goal_distance * cfg.local_goal_distance;
-    for (size_t i = path_first; i < path.size(); ++i) {
+    for (size_t i = 0; i < path.size(); ++i) {
       if (path[i].SquaredNorm() >= lgd2) {
         path_last = i;
         break;
@@ -160,7 +154,7 @@ absl::StatusOr<PlanOutput> DwaPlanner::Plan(const PlanInput& input) const {
   const double lg_norm = local_goal.Norm();
   out.diagnostics.local_goal = lg_norm > 1e-9 ? local_goal * (1.0 / lg_norm) : Vec2{1.0, 0.0};
 
-  if (input.goal.Norm() <= cfg.goal_tolerance) {
+  if (goal.Norm() <= cfg.goal_tolerance) {
     out.mode = Mode::kGoalReached;
     out.diagnostics.reason = "within goal_tolerance of the goal";
     return finish();
@@ -354,14 +348,14 @@ absl::StatusOr<PlanOutput> DwaPlanner::Plan(const PlanInput& input) const {
     const Vec2 end = a.end.Position();
     const Vec2 end_point = a.end.Transform({cfg.forward_point_distance, 0.0});
     a.goal_distance = (end_point - local_goal).Norm();
-    a.reaches_goal = (end - input.goal).SquaredNorm() <= goal_tol2;
+    a.reaches_goal = (end - goal).SquaredNorm() <= goal_tol2;
     const int n_poses = scr.offset[id + 1] - scr.offset[id];
     const double step_t = std::max(cfg.sim_time, stop_time(a.twist.v, a.twist.w)) / n_poses;
     for (int k = 0; !a.reaches_goal && k < n_poses && (k + 1) * step_t <= cfg.sim_time + 1e-9;
          ++k) {
       const BoxPose& p = scr.poses[scr.offset[id] + k];
       const Vec2 base{p.x - p.c * box.offset, p.y - p.s * box.offset};
-      a.reaches_goal = a.reaches_goal || (base - input.goal).SquaredNorm() <= goal_tol2;
+      a.reaches_goal = a.reaches_goal || (base - goal).SquaredNorm() <= goal_tol2;
     }
     if (a.reaches_goal) a.goal_distance = 0.0;
     admissible.push_back(a);
@@ -375,7 +369,7 @@ absl::StatusOr<PlanOutput> DwaPlanner::Plan(const PlanInput& input) const {
       // the previous cycle's rollout cleared (commanding zero would let w drop faster than v
       // and leave the arc).
       const double v = std::clamp(v0 - std::copysign(dv, v0), v_min, v_max);
-      out.cmd = {v, w0 * v / v0};
+      out.cmd = {v, std::clamp(w0 * (v / v0), -lim.w_max, lim.w_max)};  // |v / v0| <= 1
       out.diagnostics.reason = absl::StrCat(why, "; braking along the arc");
       return finish();
     }
@@ -419,12 +413,12 @@ absl::StatusOr<PlanOutput> DwaPlanner::Plan(const PlanInput& input) const {
     const Candidate& a = admissible[i];
     if (use_path) {
       goal_term[i] = a.goal_distance;
-      path_term[i] = PathDistance(path, path_first, path_last, open_end,
+      path_term[i] = PathDistance(path, 0, path_last, open_end,
                                   a.end.Transform({cfg.forward_point_distance, 0.0}));
     } else if (a.reaches_goal) {
       goal_term[i] = M_PI;
     } else {
-      const Vec2 to_goal = input.goal - a.end.Position();
+      const Vec2 to_goal = goal - a.end.Position();
       goal_term[i] =
           M_PI - std::abs(geometry::NormalizeAngle(std::atan2(to_goal.y, to_goal.x) - a.end.yaw));
     }

@@ -41,7 +41,10 @@ absl::Status HlsdConfig::Validate() const {
 }
 
 HlsdPlanner::HlsdPlanner(std::shared_ptr<const nn::Model> model, const HlsdConfig& config)
-    : model_(std::move(model)), weights_(*model_), config_(config) {
+    : model_(std::move(model)),
+      weights_(*model_),
+      config_(config),
+      state_owner_(StateKind::kHlsd, model_->name) {
   info_.name = model_->name;
   info_.kind = "hlsd";
   info_.version = ModelVersion(*model_);
@@ -52,14 +55,15 @@ HlsdPlanner::HlsdPlanner(std::shared_ptr<const nn::Model> model, const HlsdConfi
 absl::StatusOr<PlanOutput> HlsdPlanner::Plan(const PlanInput& input) const {
   const auto start = std::chrono::steady_clock::now();
   if (absl::Status s = ValidatePlanInput(input); !s.ok()) return s;
-  absl::StatusOr<PlannerState> state = DecodeState(input.state, StateKind::kHlsd);
+  absl::StatusOr<PlannerState> state = DecodeState(input.state, state_owner_);
   if (!state.ok()) return state.status();
   ++state->cycle;
 
   PlanOutput out;
   const std::vector<geometry::Vec2> path = PathAhead(input.global_path);
-  out.diagnostics.local_goal = LocalGoalDirection(path, input.goal, config_.local_goal_distance);
-  if (input.goal.Norm() <= config_.goal_tolerance) {
+  const geometry::Vec2 goal = WithinReach(input.goal);
+  out.diagnostics.local_goal = LocalGoalDirection(path, goal, config_.local_goal_distance);
+  if (goal.Norm() <= config_.goal_tolerance) {
     out.mode = Mode::kGoalReached;
     out.diagnostics.reason = "within the goal tolerance";
     const uint32_t cycle = state->cycle;
@@ -86,7 +90,7 @@ absl::StatusOr<PlanOutput> HlsdPlanner::Plan(const PlanInput& input) const {
       out.cmd = cmd;
     }
   }
-  out.state = EncodeState(*state, StateKind::kHlsd);
+  out.state = EncodeState(*state, state_owner_);
   out.diagnostics.compute_us = MicrosSince(start);
   return out;
 }

@@ -6,6 +6,7 @@
 #include "absl/status/status.h"
 #include "core/nn/model.h"
 #include "core/planning/planner.h"
+#include "core/planning/planner_state.h"
 #include "core/planning/recovery.h"
 #include "core/planning/safety_check.h"
 
@@ -39,6 +40,7 @@ class HlsdPlanner : public Planner {
   nn::PredictorWeights weights_;
   HlsdConfig config_;
   PlannerInfo info_;
+  StateOwner state_owner_;  // the states this planner writes and accepts
 };
 
 }  // namespace mirage::planning

@@ -121,7 +121,11 @@ absl::Status LfhConfig::Validate() const {
 }
 
 LfhPlanner::LfhPlanner(std::shared_ptr<const nn::Model> model, const LfhConfig& config)
-    : model_(std::move(model)), weights_(*model_), config_(config), id_(next_id++) {
+    : model_(std::move(model)),
+      weights_(*model_),
+      config_(config),
+      id_(next_id++),
+      state_owner_(StateKind::kLfh, model_->name) {
   config_.hallucination.technique = data::Technique::kMostConstrained;
   config_.hallucination.lidar = model_->encoding.lidar;
   info_.name = model_->name;
@@ -134,7 +138,7 @@ LfhPlanner::LfhPlanner(std::shared_ptr<const nn::Model> model, const LfhConfig& 
 absl::StatusOr<PlanOutput> LfhPlanner::Plan(const PlanInput& input) const {
   const auto start = std::chrono::steady_clock::now();
   if (absl::Status s = ValidatePlanInput(input); !s.ok()) return s;
-  absl::StatusOr<PlannerState> state = DecodeState(input.state, StateKind::kLfh);
+  absl::StatusOr<PlannerState> state = DecodeState(input.state, state_owner_);
   if (!state.ok()) return state.status();
   ++state->cycle;
   PlanOutput out;
@@ -142,30 +146,30 @@ absl::StatusOr<PlanOutput> LfhPlanner::Plan(const PlanInput& input) const {
 
   // 1. The path ahead: the request's, else planned on a grid from this scan, else straight.
   std::vector<geometry::Vec2> ahead = PathAhead(input.global_path);
+  const geometry::Vec2 goal = WithinReach(input.goal);
   if (ahead.empty() && config_.plan_locally) {
     scratch.grid.Clear();
     scratch.grid.Recentre({0.0, 0.0});
     scratch.grid.Integrate(geometry::Pose2{}, input.scan.layout, input.scan.ranges.data());
     absl::StatusOr<std::vector<geometry::Vec2>> planned =
-        scratch.grid_planner.Plan(scratch.grid, {0.0, 0.0}, input.goal);
+        scratch.grid_planner.Plan(scratch.grid, {0.0, 0.0}, goal);
     if (planned.ok()) {
       ahead = *std::move(planned);
       out.diagnostics.planned_path = true;
     }
   }
-  if (ahead.empty()) ahead = {{0.0, 0.0}, input.goal};
+  if (ahead.empty()) ahead = {{0.0, 0.0}, goal};
   const std::vector<geometry::Vec2> path = CorridorPath(ahead, config_);
-  const geometry::Vec2 local_goal =
-      LocalGoalDirection(path, input.goal, config_.local_goal_distance);
+  const geometry::Vec2 local_goal = LocalGoalDirection(path, goal, config_.local_goal_distance);
   out.diagnostics.local_goal = local_goal;
 
-  if (input.goal.Norm() <= config_.goal_tolerance) {
+  if (goal.Norm() <= config_.goal_tolerance) {
     out.mode = Mode::kGoalReached;
     out.diagnostics.reason = "within the goal tolerance";
     const uint32_t cycle = state->cycle;
     *state = PlannerState{};
     state->cycle = cycle;
-    out.state = EncodeState(*state, StateKind::kLfh);
+    out.state = EncodeState(*state, state_owner_);
     out.diagnostics.compute_us = MicrosSince(start);
     return out;
   }
@@ -192,7 +196,7 @@ absl::StatusOr<PlanOutput> LfhPlanner::Plan(const PlanInput& input) const {
   policy.v = std::clamp(policy.v * config_.speed_scale, -cap, cap);
 
   // 4. Turn in place while the path direction is far off the heading (with hysteresis).
-  const geometry::Vec2 dir = LocalGoalDirection(path, input.goal, config_.turn_lookahead);
+  const geometry::Vec2 dir = LocalGoalDirection(path, goal, config_.turn_lookahead);
   const double error = std::atan2(dir.y, dir.x);
   if (config_.turn_in_place) {
     if (state->turning && std::abs(error) < config_.turn_exit) state->turning = false;
@@ -231,7 +235,7 @@ absl::StatusOr<PlanOutput> LfhPlanner::Plan(const PlanInput& input) const {
       }
     }
   }
-  out.state = EncodeState(*state, StateKind::kLfh);
+  out.state = EncodeState(*state, state_owner_);
   out.diagnostics.compute_us = MicrosSince(start);
   return out;
 }

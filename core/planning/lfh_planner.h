@@ -9,6 +9,7 @@
 #include "core/navigation/occupancy_grid.h"
 #include "core/nn/model.h"
 #include "core/planning/planner.h"
+#include "core/planning/planner_state.h"
 #include "core/planning/recovery.h"
 #include "core/planning/safety_check.h"
 
@@ -64,7 +65,8 @@ class LfhPlanner : public Planner {
   nn::PredictorWeights weights_;
   LfhConfig config_;
   PlannerInfo info_;
-  uint64_t id_;  // keys this planner's per-thread scratch
+  uint64_t id_;             // keys this planner's per-thread scratch
+  StateOwner state_owner_;  // the states this planner writes and accepts
 };
 
 }  // namespace mirage::planning

@@ -3,17 +3,22 @@
 namespace mirage::planning {
 
 std::vector<geometry::Vec2> PathAhead(const std::vector<geometry::Vec2>& path) {
-  if (path.empty()) return {};
+  // Clamped first: a far point's square would overflow, and a point beyond the reach is never
+  // nearer than one within it.
+  std::vector<geometry::Vec2> ahead(path.size());
   size_t nearest = 0;
-  double best = path[0].SquaredNorm();
-  for (size_t i = 1; i < path.size(); ++i) {
-    const double d = path[i].SquaredNorm();
-    if (d < best) {
-      best = d;
-      nearest = i;
+  for (size_t i = 0; i < path.size(); ++i) {
+    ahead[i] = WithinReach(path[i]);
+    if (ahead[i].SquaredNorm() < ahead[nearest].SquaredNorm()) nearest = i;
+  }
+  ahead.erase(ahead.begin(), ahead.begin() + static_cast<std::ptrdiff_t>(nearest));
+  for (size_t i = 0; i < ahead.size(); ++i) {
+    if (ahead[i].SquaredNorm() >= kPlanningReach * kPlanningReach * (1.0 - 1e-12)) {
+      ahead.resize(i + 1);  // the path ends where it leaves the reach
+      break;
     }
   }
-  return {path.begin() + static_cast<std::ptrdiff_t>(nearest), path.end()};
+  return ahead;
 }
 
 geometry::Vec2 LocalGoalDirection(const std::vector<geometry::Vec2>& path, geometry::Vec2 goal,

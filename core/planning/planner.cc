@@ -46,8 +46,11 @@ absl::Status ValidatePlanInput(const PlanInput& input) {
     }
   }
   if (!Finite(input.goal)) return absl::InvalidArgumentError("goal is not finite");
-  if (!std::isfinite(input.velocity.v) || !std::isfinite(input.velocity.w)) {
-    return absl::InvalidArgumentError("velocity is not finite");
+  if (!(std::abs(input.velocity.v) <= kMaxMeasuredSpeed &&
+        std::abs(input.velocity.w) <= kMaxMeasuredSpeed)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "velocity (", input.velocity.v, ", ", input.velocity.w, ") is not finite or over ",
+        kMaxMeasuredSpeed, " m/s or rad/s: no ground robot's odometry reads that"));
   }
   if (!std::isfinite(input.max_speed) || input.max_speed < 0.0) {
     return absl::InvalidArgumentError(

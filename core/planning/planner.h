@@ -72,9 +72,16 @@ struct PlannerInfo {
   bool safety = false;        // a collision check and recovery guard the command
 };
 
+// The largest measured velocity a request may carry, in m/s for v and rad/s for w (as
+// Hallucinate bounds its trajectories): the networks take it as an input, and far beyond
+// what they were trained on their output is meaningless (or overflows the float inputs).
+inline constexpr double kMaxMeasuredSpeed = 20.0;
+
 // InvalidArgument naming the first problem: an invalid layout, a range count that does not
-// match it, NaN/-inf/negative ranges, non-finite goal, velocity, path points or max_speed, a
-// negative max_speed, or a path longer than 10000 points.
+// match it, NaN/-inf/negative ranges, a non-finite goal, path points or max_speed, a velocity
+// that is not finite or over kMaxMeasuredSpeed, a negative max_speed, or a path longer than
+// 10000 points. Every finite goal and path point is valid, however far (local_goal.h: the
+// planning reach).
 absl::Status ValidatePlanInput(const PlanInput& input);
 
 // OK for a finite network output; otherwise Internal naming 'model': weights that validate

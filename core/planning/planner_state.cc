@@ -9,28 +9,33 @@
 namespace mirage::planning {
 namespace {
 
-constexpr size_t kStateSize = 16;
-constexpr uint8_t kVersion = 1;
+constexpr size_t kStateSize = 20;
+constexpr size_t kCrcOffset = 16;
+constexpr uint8_t kVersion = 2;
 
 }  // namespace
 
-std::string EncodeState(const PlannerState& state, StateKind kind) {
+StateOwner::StateOwner(StateKind planner_kind, absl::string_view name)
+    : kind(planner_kind), model(common::Crc32c(name.data(), name.size())), model_name(name) {}
+
+std::string EncodeState(const PlannerState& state, const StateOwner& owner) {
   // Flags: bit 0 turning, bit 7 clockwise turn direction.
   const uint8_t flags = (state.turning ? 1 : 0) | (state.turn_direction < 0 ? 0x80 : 0);
   common::ByteWriter w;
   w.Put<char>('M');
   w.Put<char>('S');
   w.Put<uint8_t>(kVersion);
-  w.Put<uint8_t>(static_cast<uint8_t>(kind));
+  w.Put<uint8_t>(static_cast<uint8_t>(owner.kind));
   w.Put<uint8_t>(flags);
   w.Put<uint8_t>(static_cast<uint8_t>(state.recovery));
   w.Put<int16_t>(state.cycles_left);
   w.Put<uint32_t>(state.cycle);
+  w.Put<uint32_t>(owner.model);
   w.Put<uint32_t>(common::Crc32c(w.bytes().data(), w.bytes().size()));
   return std::move(w.bytes());
 }
 
-absl::StatusOr<PlannerState> DecodeState(absl::string_view bytes, StateKind kind) {
+absl::StatusOr<PlannerState> DecodeState(absl::string_view bytes, const StateOwner& owner) {
   PlannerState state;
   if (bytes.empty()) return state;
   if (bytes.size() != kStateSize) {
@@ -42,8 +47,8 @@ absl::StatusOr<PlannerState> DecodeState(absl::string_view bytes, StateKind kind
     return absl::InvalidArgumentError("planner_state is not a Mirage planner state");
   }
   uint32_t stored = 0;
-  std::memcpy(&stored, bytes.data() + 12, sizeof(stored));
-  if (stored != common::Crc32c(bytes.data(), 12)) {
+  std::memcpy(&stored, bytes.data() + kCrcOffset, sizeof(stored));
+  if (stored != common::Crc32c(bytes.data(), kCrcOffset)) {
     return absl::InvalidArgumentError("planner_state is corrupt (checksum mismatch)");
   }
   if (static_cast<uint8_t>(bytes[2]) != kVersion) {
@@ -51,11 +56,18 @@ absl::StatusOr<PlannerState> DecodeState(absl::string_view bytes, StateKind kind
                                                    static_cast<int>(bytes[2]), "; expected ",
                                                    static_cast<int>(kVersion)));
   }
-  if (static_cast<uint8_t>(bytes[3]) != static_cast<uint8_t>(kind)) {
+  if (static_cast<uint8_t>(bytes[3]) != static_cast<uint8_t>(owner.kind)) {
     return absl::InvalidArgumentError(
-        absl::StrCat("planner_state was written by a '", absl::string_view(bytes.data() + 3, 1),
-                     "' planner, not this one ('", std::string(1, static_cast<char>(kind)),
-                     "'): start a new session with empty state"));
+        absl::StrCat("planner_state was written by another kind of planner, not this ",
+                     owner.kind == StateKind::kLfh ? "LfH" : "HLSD",
+                     " one: start a new session with empty state"));
+  }
+  uint32_t model = 0;
+  std::memcpy(&model, bytes.data() + 12, sizeof(model));
+  if (model != owner.model) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("planner_state was written for another model, not '", owner.model_name,
+                     "': start a new session with empty state"));
   }
   const auto flags = static_cast<uint8_t>(bytes[4]);
   const auto recovery = static_cast<uint8_t>(bytes[5]);

@@ -1,5 +1,7 @@
 #include "core/planning/recovery.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "absl/strings/str_format.h"
@@ -46,6 +48,13 @@ GuardedCommand Guard(const SafetyCheck& check, const RecoveryConfig& recovery, r
   const double max_p = check.config().max_collision_probability;
   GuardedCommand out;
   using Recovery = PlannerState::Recovery;
+  // A phase never has more cycles left than this configuration gives it: the state bytes come
+  // from the client, and a checksum is no signature (a forged 32767 would back up for half an
+  // hour).
+  const int phase_cycles = state->recovery == Recovery::kTurn     ? recovery.turn_cycles
+                           : state->recovery == Recovery::kBackUp ? recovery.backup_cycles
+                                                                  : 0;
+  state->cycles_left = static_cast<int16_t>(std::min<int>(state->cycles_left, phase_cycles));
 
   if (state->recovery == Recovery::kNone) {
     if (TryPolicy(check, policy, seed, &out)) return out;

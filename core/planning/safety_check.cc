@@ -46,8 +46,10 @@ absl::Status SafetyConfig::Validate() const {
   if (!(slow_factor > 0.0 && slow_factor < 1.0)) {
     return absl::InvalidArgumentError("safety check slow_factor must be in (0, 1)");
   }
-  if (!(std::isfinite(min_speed) && min_speed >= 0.0)) {
-    return absl::InvalidArgumentError("safety check min_speed must be >= 0");
+  // Positive: MakeSafe slows a command by slow_factor until it is safe or below min_speed, and
+  // with 0 a command that no speed makes safe would be slowed for ever.
+  if (!(std::isfinite(min_speed) && min_speed > 0.0)) {
+    return absl::InvalidArgumentError("safety check min_speed must be positive (m/s)");
   }
   return absl::OkStatus();
 }

@@ -54,8 +54,11 @@ void ScanResampler::Resample(const Scan& scan, float* out) const {
       const double hi = lo + 2.0 * half / std::max(src.angle_increment, 1e-12);
       float best = kInf;
       bool any = false;
-      for (int i = static_cast<int>(std::ceil(lo)); i <= static_cast<int>(std::floor(hi)); ++i) {
-        if (i < 0 || i > last) continue;
+      // The source beams in the bin, clamped to the source in double before the int casts: the
+      // loop is never longer than the source has beams, whatever the increments.
+      const int first = static_cast<int>(std::clamp(std::ceil(lo), 0.0, last + 1.0));
+      const int end = static_cast<int>(std::clamp(std::floor(hi), -1.0, last));
+      for (int i = first; i <= end; ++i) {
         any = true;
         best = std::min(best, EffectiveRange(scan, i));
       }

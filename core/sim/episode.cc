@@ -27,7 +27,9 @@ Episode::Episode(BarnWorld world, const EpisodeConfig& config)
       config_(config),
       rng_(config.seed),
       lidar_(config.lidar, config.lidar_noise_std),
-      robot_(config.limits, world_.start),
+      robot_(config.robot_model ? config.robot_model(world_.obstacles, world_.start, config.seed)
+                                : MakeKinematicModel(config.limits, config.collision_box,
+                                                     world_.obstacles, world_.start)),
       dt_(config.control_period / config.substeps) {
   observation_.goal = world_.goal;
   result_.trajectory.push_back({0.0, world_.start.x, world_.start.y, world_.start.yaw});
@@ -36,9 +38,9 @@ Episode::Episode(BarnWorld world, const EpisodeConfig& config)
 const Observation& Episode::Observe() {
   if (!observed_) {
     observation_.t = t_;
-    observation_.pose = robot_.pose();
-    observation_.velocity = robot_.velocity();
-    lidar_.Scan(robot_.pose(), world_.obstacles, rng_, &observation_.ranges);
+    observation_.pose = robot_->OdometryPose();
+    observation_.velocity = robot_->OdometryVelocity();
+    lidar_.Scan(robot_->TruePose(), world_.obstacles, rng_, &observation_.ranges);
     observed_ = true;
   }
   return observation_;
@@ -62,15 +64,15 @@ void Episode::Step(const robot::Twist& command) {
   observed_ = false;
   ++result_.steps;
   for (int k = 0; k < config_.substeps; ++k) {
-    robot_.Step(command, dt_);
+    robot_->Step(command, dt_);
     t_ += dt_;
-    const geometry::Pose2& p = robot_.pose();
+    const geometry::Pose2 p = robot_->TruePose();
     result_.trajectory.push_back({t_, p.x, p.y, p.yaw});
     if (timer_start_ < 0.0 &&
         (p.Position() - world_.start.Position()).Norm() >= config_.timer_start_distance) {
       timer_start_ = t_;
     }
-    if (Collides(config_.collision_box, p, world_.obstacles)) {
+    if (robot_->Collided()) {
       Finish(false, true, false);
       return;
     }

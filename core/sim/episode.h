@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,30 +15,35 @@
 #include "core/sim/barn_metric.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/lidar_simulator.h"
+#include "core/sim/robot_model.h"
 
 namespace mirage::sim {
 
-// What the robot senses at one control step (world frame = odometry frame here).
+// What the robot senses at one control step: the scan from where it truly is, and its
+// odometry (the world frame at the start is the odometry frame; the kinematic model's
+// odometry is the truth, the physics model's drifts).
 struct Observation {
   double t = 0.0;             // seconds since the run started
   std::vector<float> ranges;  // the scan; +inf for no return
-  geometry::Pose2 pose;
-  robot::Twist velocity;
-  geometry::Vec2 goal;
+  geometry::Pose2 pose;       // odometry
+  robot::Twist velocity;      // odometry
+  geometry::Vec2 goal;        // the goal in the odometry frame
 };
 
 // A planner under test: the command for one observation.
 using Controller = std::function<robot::Twist(const Observation&)>;
 
 // How a run is simulated. Every control_period the controller is asked for a command; the
-// robot (within 'limits') follows it for the period in 'substeps' slices, and the collision box
-// is checked against every cylinder after each slice (0.5 cm apart at 1 m/s with the defaults,
-// so fast motion cannot pass through a 15 cm cylinder).
+// robot follows it for the period in 'substeps' slices. The robot is 'robot_model' when set
+// (the MuJoCo Jackal: sim/physics_model.h), else the kinematic unicycle within 'limits' whose
+// collision box is checked against every cylinder after each slice (0.5 cm apart at 1 m/s with
+// the defaults, so fast motion cannot pass through a 15 cm cylinder).
 struct EpisodeConfig {
   double control_period = 0.05;
   int substeps = 10;
   geometry::Footprint collision_box = JackalCollisionBox();
   robot::Limits limits;
+  RobotModelFactory robot_model;  // empty: the kinematic unicycle
   geometry::LidarSpec lidar = geometry::LidarSpec::Ust10lx(30.0);
   double lidar_noise_std = 0.001;
   double timer_start_distance = 0.1;  // the BARN timer starts once the robot moved this far
@@ -89,9 +95,9 @@ class Episode {
   bool done() const { return done_; }
   // The outcome once done(); before that the steps and trajectory so far (every sub-step).
   const EpisodeResult& result() const { return result_; }
-  double t() const { return t_; }  // seconds since the run started
-  const geometry::Pose2& pose() const { return robot_.pose(); }
-  const robot::Twist& velocity() const { return robot_.velocity(); }
+  double t() const { return t_; }                              // seconds since the run started
+  geometry::Pose2 pose() const { return robot_->TruePose(); }  // the truth
+  robot::Twist velocity() const { return robot_->OdometryVelocity(); }  // as measured
   const BarnWorld& world() const { return world_; }
   const EpisodeConfig& config() const { return config_; }
 
@@ -103,7 +109,7 @@ class Episode {
   EpisodeConfig config_;
   common::Rng rng_;
   LidarSimulator lidar_;
-  robot::Unicycle robot_;
+  std::unique_ptr<RobotModel> robot_;
   double dt_;                  // sub-step, seconds
   double t_ = 0.0;             // the sum of the sub-steps so far
   double timer_start_ = -1.0;  // t at which the BARN timer started; < 0: not started

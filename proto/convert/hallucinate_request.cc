@@ -90,6 +90,14 @@ absl::StatusOr<data::RecordedRun> ToRun(const v1::HallucinateRequest& request) {
                                                  " m from the previous pose in ", t.dt(),
                                                  " s: faster than ", kMaxTrajectorySpeed, " m/s"));
       }
+      // The heading's step too, as commands' w is bounded: headings that alternate every pose
+      // made each one a plan point (the plan window keeps heading changes), 8000 of them.
+      const double turn = std::abs(geometry::NormalizeAngle(p.yaw() - a.yaw)) / t.dt();
+      if (!(turn <= kMaxTrajectorySpeed)) {
+        return InvalidArgumentError(absl::StrCat(
+            "trajectory.poses[", i, "] turns ", turn * t.dt(), " rad from the previous pose in ",
+            t.dt(), " s: faster than ", kMaxTrajectorySpeed, " rad/s"));
+      }
     }
   }
   std::vector<robot::Twist> velocities(static_cast<size_t>(t.velocities_size()));

@@ -15,6 +15,18 @@ bool Finite(const v1::Pose2D& p) {
 
 geometry::Pose2 ToPose(const v1::Pose2D& p) { return {p.x(), p.y(), p.yaw()}; }
 
+// Odometry point 'p' in the frame of 'robot', for every pair of finite values: where the
+// offset or its rotation is too large for a double (values of opposite sign near 1.8e308), the
+// halved offset is brought to 1e300 m in its own direction first. The planners take a goal
+// that far as a direction anyway (the planning reach).
+geometry::Vec2 ToRobotFrame(const geometry::Pose2& robot, geometry::Vec2 p) {
+  const geometry::Vec2 exact = robot.InverseTransform(p);
+  if (std::isfinite(exact.x) && std::isfinite(exact.y)) return exact;
+  const geometry::Vec2 half =
+      geometry::ClampNorm({0.5 * p.x - 0.5 * robot.x, 0.5 * p.y - 0.5 * robot.y}, 1e300);
+  return geometry::Pose2{0.0, 0.0, robot.yaw}.InverseTransform(half * 2.0);
+}
+
 v1::Mode ToMode(planning::Mode mode) {
   switch (mode) {
     case planning::Mode::kFollow:
@@ -86,7 +98,7 @@ absl::StatusOr<planning::PlanInput> ToPlanInput(const v1::PlanRequest& request) 
         return absl::InvalidArgumentError("goal.odom_frame.robot_pose is not finite");
       }
       robot = ToPose(g.robot_pose());
-      in.goal = robot.InverseTransform({g.goal().x(), g.goal().y()});
+      in.goal = ToRobotFrame(robot, {g.goal().x(), g.goal().y()});
       break;
     }
     case v1::Goal::TARGET_NOT_SET:
@@ -99,7 +111,7 @@ absl::StatusOr<planning::PlanInput> ToPlanInput(const v1::PlanRequest& request) 
   }
   in.global_path.reserve(request.global_path().points_size());
   for (const v1::Point2D& p : request.global_path().points()) {
-    in.global_path.push_back(robot.InverseTransform({p.x(), p.y()}));
+    in.global_path.push_back(ToRobotFrame(robot, {p.x(), p.y()}));
   }
   in.velocity = {request.velocity().v(), request.velocity().w()};
   in.max_speed = request.max_speed();

@@ -57,11 +57,21 @@ class MetricsInterceptor final : public grpc::experimental::Interceptor {
         methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_MESSAGE)) {
       const auto* response = static_cast<const v1::PlanResponse*>(methods->GetSendMessage());
       if (response != nullptr) {
-        metrics_->RecordPlannerCompute(current_policy_, response->compute_us() * 1e-6);
+        if (streaming_) {  // a stream writes only answered cycles
+          metrics_->RecordPlannerCompute(current_policy_, response->compute_us() * 1e-6);
+        } else {  // unary: the message goes in the status's batch, and only with OK
+          pending_compute_s_ = response->compute_us() * 1e-6;
+          have_pending_compute_ = true;
+        }
       }
     }
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
-      Finish(FinalCode(methods->GetSendStatus().error_code()));
+      const grpc::StatusCode sent = methods->GetSendStatus().error_code();
+      if (have_pending_compute_ && sent == grpc::StatusCode::OK) {
+        metrics_->RecordPlannerCompute(current_policy_, pending_compute_s_);
+      }
+      have_pending_compute_ = false;
+      Finish(FinalCode(sent));
     }
     methods->Proceed();
   }
@@ -95,6 +105,10 @@ class MetricsInterceptor final : public grpc::experimental::Interceptor {
   std::string current_policy_;  // of the latest request: for its response's compute time
   bool have_policy_ = false;
   bool finished_ = false;
+  // A unary call's response compute time, recorded when its status is OK: gRPC shows the
+  // interceptor the (empty) response of a failed call too, and a failed plan computed nothing.
+  double pending_compute_s_ = 0.0;
+  bool have_pending_compute_ = false;
 };
 
 }  // namespace

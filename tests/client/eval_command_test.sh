@@ -55,6 +55,33 @@ echo "ok: eval dwa on worlds 1,2"
 [ ! -e "$WORK/q/dwa/pictures" ] || fail "--no-pictures drew pictures"
 echo "ok: --quiet and --no-pictures"
 
+# The physics simulator (--sim physics, the MuJoCo Jackal): DWA and hlsd-1.0 on two worlds each,
+# the same trajectory bytes with one thread and with two, and summary.json saying which sim.
+for threads in 1 2; do
+  "$MIRAGE" eval --policy dwa --policy "$HERE/../../models/hlsd-1.0.model" --sim physics \
+    --worlds "$WORLDS" --world-list 1,2 --threads "$threads" --out "$WORK/phys$threads" --quiet \
+    --no-pictures >"$WORK/phys$threads.txt"
+done
+cat "$WORK/phys2.txt"
+for p in dwa hlsd-1.0; do
+  [ "$(tail -n +2 "$WORK/phys1/$p/runs.csv" | wc -l)" -eq 2 ] || fail "physics $p: not 2 runs"
+  for w in 001 002; do
+    cmp -s "$WORK/phys1/$p/trajectories/world_${w}_seed_1.csv" \
+      "$WORK/phys2/$p/trajectories/world_${w}_seed_1.csv" ||
+      fail "physics $p world $w: the trajectory differs between 1 and 2 threads"
+  done
+  /usr/bin/python3 -c '
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["sim"] == "physics" and s["runs"] == 2, s
+' "$WORK/phys1/$p/summary.json" || fail "physics $p summary.json"
+done
+cmp -s "$WORK/phys1/dwa/trajectories/world_001_seed_1.csv" "$D/trajectories/world_001_seed_1.csv" &&
+  fail "the physics run drove exactly as the kinematic one"
+echo "ok: --sim physics, the same bytes whatever the thread count"
+expect_fail "unknown sim" "--sim" \
+  "$MIRAGE" eval --policy dwa --worlds "$WORLDS" --world-list 1 --sim gazebo --out "$WORK/never"
+
 expect_fail "held-back world" "world 3 is not in" \
   "$MIRAGE" eval --policy dwa --worlds "$WORLDS" --world-list 3 --out "$WORK/never"
 expect_fail "bad world list" "'x' is not an index" \

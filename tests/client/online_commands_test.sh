@@ -91,6 +91,50 @@ if "$MIRAGE" bench --server "127.0.0.1:$PORT" -p no-such -n 5 > "$WORK/bench_bad
   fail "bench of an unknown policy exited 0"
 fi
 grep -q "NOT_FOUND" "$WORK/bench_bad.txt" || fail "bench codes: $(cat "$WORK/bench_bad.txt")"
+# bench --rpc check: the health Check (the floor service_bench.sh reads Plan against) through the
+# same workers and report, of the whole server on 2 connections and of one policy; an unknown
+# policy, a server that is not there and --stream (PlanStream's) all fail.
+"$MIRAGE" bench --server "127.0.0.1:$PORT" --rpc check -n 300 -c 4 --connections 2 --json \
+  > "$WORK/bench_check.json" || fail "bench --rpc check failed: $(cat "$WORK/bench_check.json")"
+"$MIRAGE" bench --server "127.0.0.1:$PORT" --rpc check -p hlsd-1.0 -n 100 --json \
+  > "$WORK/bench_check_policy.json" ||
+  fail "bench --rpc check -p failed: $(cat "$WORK/bench_check_policy.json")"
+/usr/bin/python3 - "$WORK/bench_check.json" "$WORK/bench_check_policy.json" <<'PY' ||
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["rpc"] == "check" and r["policy"] == "" and r["mode"] == "unary", r
+assert r["concurrency"] == 4 and r["connections"] == 2, r
+assert r["count"] == 300 and r["ok"] == 300 and r["codes"] == {"OK": 300}, r
+assert 0 < r["p50_us"] <= r["p99_us"] <= r["max_us"] and r["qps"] > 0, r
+p = json.load(open(sys.argv[2]))
+assert p["rpc"] == "check" and p["policy"] == "hlsd-1.0" and p["codes"] == {"OK": 100}, p
+PY
+  fail "bench --rpc check JSON: $(cat "$WORK/bench_check.json" "$WORK/bench_check_policy.json")"
+"$MIRAGE" bench --server "127.0.0.1:$PORT" --rpc check -n 50 > "$WORK/bench_check.txt" ||
+  fail "bench --rpc check (text) failed: $(cat "$WORK/bench_check.txt")"
+grep -q "health Check of the server" "$WORK/bench_check.txt" &&
+  grep -q "\[OK\]  50 responses" "$WORK/bench_check.txt" ||
+  fail "bench --rpc check report: $(cat "$WORK/bench_check.txt")"
+set +e
+"$MIRAGE" bench --server "127.0.0.1:$PORT" --rpc check -p no-such -n 5 > "$WORK/bench_check_bad.txt"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "bench --rpc check of an unknown policy exited $rc"
+grep -q "\[NOT_FOUND\]  5 responses" "$WORK/bench_check_bad.txt" ||
+  fail "bench --rpc check codes: $(cat "$WORK/bench_check_bad.txt")"
+set +e
+"$MIRAGE" bench --server 127.0.0.1:1 --rpc check -n 5 --json > "$WORK/bench_check_none.json"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "bench --rpc check against no server exited $rc"
+grep -q '"UNAVAILABLE": 5' "$WORK/bench_check_none.json" ||
+  fail "bench --rpc check against no server: $(cat "$WORK/bench_check_none.json")"
+if "$MIRAGE" bench --server "127.0.0.1:$PORT" --rpc check --stream -n 5 \
+  2> "$WORK/bench_check_stream.err"; then
+  fail "bench --rpc check --stream was accepted"
+fi
+grep -q "unary only" "$WORK/bench_check_stream.err" ||
+  fail "bench --rpc check --stream: $(cat "$WORK/bench_check_stream.err")"
 
 # plan from a recorded run: a one-world evaluation's trajectory replayed at t = 3 s through the
 # server gives a finite command; a time outside the run is refused.

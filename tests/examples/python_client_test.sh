@@ -9,19 +9,8 @@ SERVER="$1"
 MODELS="$2"
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 EXAMPLE="$HERE/../../examples/python/plan_example.py"
-# -E: no PYTHONPATH or other PYTHON* settings, -s: no user site packages (Debian packages
-# only), -B: no __pycache__ in the source tree.
-PYTHON=(/usr/bin/python3 -E -s -B)
-WORK="$(mktemp -d)"
-cleanup() {
-  if [ -n "${PID:-}" ]; then
-    kill "$PID" 2>/dev/null || true
-    wait "$PID" 2>/dev/null || true
-  fi
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../support/server_test_lib.sh
+. "$HERE/../support/server_test_lib.sh"
 # expect FILE REGEX WHAT: FILE has a line matching the extended REGEX.
 expect() { grep -Eq -- "$2" "$1" || fail "$3: $(cat "$1")"; }
 
@@ -29,16 +18,7 @@ expect() { grep -Eq -- "$2" "$1" || fail "$3: $(cat "$1")"; }
 "${PYTHON[@]}" -c 'import grpc, google.protobuf' 2> "$WORK/import.err" ||
   fail "python3-grpcio / python3-protobuf missing (scripts/install_deps.sh): $(cat "$WORK/import.err")"
 
-"$SERVER" --address 127.0.0.1:0 --models "$MODELS" > "$WORK/server.out" 2> "$WORK/server.err" &
-PID=$!
-for _ in $(seq 1 100); do
-  [ -s "$WORK/server.out" ] && break
-  kill -0 "$PID" 2>/dev/null || break
-  sleep 0.1
-done
-FIRST="$(head -n 1 "$WORK/server.out")"
-PORT="$(sed -n '1s/.* listening on [^ ]*:\([0-9][0-9]*\)$/\1/p' "$WORK/server.out")"
-[ -n "$PORT" ] || fail "server did not start: $(cat "$WORK/server.out" "$WORK/server.err")"
+start_server "$SERVER" "$MODELS"
 ADDRESS="127.0.0.1:$PORT"
 echo "server: $FIRST"
 
@@ -72,17 +52,17 @@ expect "$OUT" '^health \(server\): SERVING$' "server health"
 expect "$OUT" '^health mirage\.v1\.Planner: SERVING$' "service health"
 expect "$OUT" '^health hlsd-1\.0-safety: SERVING$' "policy health"
 
-# Plan: a finite command, a real mode, diagnostics, the model version and 16 state bytes.
+# Plan: a finite command, a real mode, diagnostics, the model version and 20 state bytes.
 NUM='-?[0-9]+\.[0-9]+'  # printf's nan / inf do not match
 MODE='MODE_(FOLLOW|TURN_IN_PLACE|SLOW_DOWN|RECOVERY|GOAL_REACHED)'
 expect "$OUT" "^plan: cmd v=$NUM m/s w=$NUM rad/s mode=$MODE\$" "plan command"
 expect "$OUT" "^plan diagnostics: local_goal=\\($NUM, $NUM\\) collision_probability=$NUM " \
   "plan diagnostics"
 expect "$OUT" '^plan model_version: hlsd-1\.0 .*crc [0-9a-f]{8}$' "plan model version"
-expect "$OUT" '^plan compute_us: [0-9.]+ planner_state: 16 bytes$' "plan state"
+expect "$OUT" '^plan compute_us: [0-9.]+ planner_state: 20 bytes$' "plan state"
 
 # PlanStream: one response per request, each finite and carrying state; the robot moved.
-[ "$(grep -Ec "^stream [0-9]+: pose=\\($NUM, $NUM, $NUM\\) cmd v=$NUM m/s w=$NUM rad/s mode=$MODE state=16 bytes\$" "$OUT")" = "$CYCLES" ] ||
+[ "$(grep -Ec "^stream [0-9]+: pose=\\($NUM, $NUM, $NUM\\) cmd v=$NUM m/s w=$NUM rad/s mode=$MODE state=20 bytes\$" "$OUT")" = "$CYCLES" ] ||
   fail "stream: not $CYCLES well-formed responses: $(cat "$OUT")"
 expect "$OUT" "^stream: $CYCLES responses; robot at \\($NUM, $NUM, $NUM\\)\$" "stream summary"
 grep -q '^stream: .* robot at (0\.000, 0\.000, 0\.000)$' "$OUT" && fail "stream: robot never moved"

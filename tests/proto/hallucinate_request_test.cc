@@ -250,6 +250,10 @@ TEST(HallucinateRequestTest, BadPosesNameTheirIndex) {
          for (int i = 0; i < kMaxTrajectoryPoses; ++i) r->mutable_trajectory()->add_poses();
        },
        kInvalid, "trajectory.poses"},
+      // 0.9 rad in 0.04 s: 22.5 rad/s (alternating headings made every pose a plan point).
+      {"heading turns too fast",
+       [](auto* r) { r->mutable_trajectory()->mutable_poses(77)->set_yaw(0.9); }, kInvalid,
+       "trajectory.poses[77] turns"},
   };
   for (const BadCase& c : cases) {
     v1::HallucinateRequest r = PoseRequest();

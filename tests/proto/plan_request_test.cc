@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "core/planning/planner_factory.h"
 #include "tests/support/shipped_models.h"
@@ -112,6 +113,55 @@ TEST(PlanRequestTest, BeamsFinerThanAMicroradianApartAreRefused) {
       planning::MakeModelPlanner(testing::LoadShippedModel("hlsd-1.0"), planning::PlannerConfig{});
   ASSERT_TRUE(planner.ok());
   EXPECT_EQ((*planner)->Plan(*in).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+// A measured velocity no ground robot reads is refused: far outside what the networks were
+// trained on (1e38 overflowed their float inputs into an INTERNAL refusal).
+TEST(PlanRequestTest, VelocitiesOver20AreRefused) {
+  for (auto [v, w] : {std::pair{20.5, 0.0}, {0.0, -21.0}, {1e38, 0.0}, {0.0, 1e300}}) {
+    v1::PlanRequest r = Request();
+    r.mutable_velocity()->set_v(v);
+    r.mutable_velocity()->set_w(w);
+    absl::StatusOr<planning::PlanInput> in = ToPlanInput(r);
+    ASSERT_TRUE(in.ok()) << in.status();
+    const absl::Status s = planning::ValidatePlanInput(*in);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << v << " " << w;
+    EXPECT_NE(s.message().find("velocity"), std::string::npos) << s.message();
+  }
+  v1::PlanRequest r = Request();
+  r.mutable_velocity()->set_v(-20.0);
+  r.mutable_velocity()->set_w(20.0);
+  EXPECT_TRUE(planning::ValidatePlanInput(*ToPlanInput(r)).ok());
+}
+
+// An odometry-frame goal whose offset from the robot pose is too large for a double still
+// becomes a finite robot-frame goal in its own direction (every finite goal is valid).
+TEST(PlanRequestTest, OdomFrameGoalsThatOverflowTheTransformKeepTheirDirection) {
+  const double max = std::numeric_limits<double>::max();
+  v1::PlanRequest r = Request();
+  v1::OdomGoal* g = r.mutable_goal()->mutable_odom_frame();
+  g->mutable_robot_pose()->set_x(-max);
+  g->mutable_robot_pose()->set_y(0.0);
+  g->mutable_robot_pose()->set_yaw(M_PI / 2);  // facing +y: the goal at +x is to its right
+  g->mutable_goal()->set_x(max);
+  g->mutable_goal()->set_y(0.0);
+  r.mutable_global_path()->add_points()->set_x(max);
+  absl::StatusOr<planning::PlanInput> in = ToPlanInput(r);
+  ASSERT_TRUE(in.ok()) << in.status();
+  ASSERT_TRUE(std::isfinite(in->goal.x) && std::isfinite(in->goal.y));
+  EXPECT_GT(in->goal.Norm(), 1e299);
+  EXPECT_NEAR(std::atan2(in->goal.y, in->goal.x), -M_PI / 2, 1e-9);
+  ASSERT_EQ(in->global_path.size(), 1u);
+  EXPECT_NEAR(std::atan2(in->global_path[0].y, in->global_path[0].x), -M_PI / 2, 1e-9);
+  EXPECT_TRUE(planning::ValidatePlanInput(*in).ok());
+  // A pose and goal whose offset fits are transformed exactly as before.
+  g->mutable_robot_pose()->set_x(1.0);
+  g->mutable_goal()->set_x(3.0);
+  g->mutable_goal()->set_y(0.0);
+  in = ToPlanInput(r);
+  ASSERT_TRUE(in.ok());
+  EXPECT_NEAR(in->goal.x, 0.0, 1e-12);
+  EXPECT_NEAR(in->goal.y, -2.0, 1e-12);
 }
 
 // Through the request and response messages, a planner answers exactly what it answers

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <fstream>
 #include <string>
 
 #include "client/service/planner_client.h"
@@ -22,17 +21,10 @@ using testing::HttpGet;
 class MetricsEndToEndTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string config = dir_.path() + "/server.textproto";
-    std::ofstream(config) << "metrics { address: \"127.0.0.1:0\" }\n";
-    std::string line;
-    ASSERT_TRUE(server_.Start(
-        MIRAGE_SERVER_BINARY,
-        {"--config", config, "--models", std::string(MIRAGE_SOURCE_DIR) + "/models"}, &line))
-        << line;
-    const std::string metrics_line = server_.ReadLine();
-    const size_t colon = metrics_line.rfind(':');
-    ASSERT_NE(metrics_line.find("metrics on http://127.0.0.1:"), std::string::npos) << metrics_line;
-    metrics_port_ = std::stoi(metrics_line.substr(colon + 1));
+    std::string error;
+    metrics_port_ = server_.StartWithMetrics(
+        MIRAGE_SERVER_BINARY, std::string(MIRAGE_SOURCE_DIR) + "/models", dir_.path(), &error);
+    ASSERT_GT(metrics_port_, 0) << error;
     client_ = std::make_unique<client::PlannerClient>(server_.target());
   }
 

@@ -34,6 +34,8 @@ TEST(ServerConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file->limits.max_hallucinate_samples, d.limits.max_hallucinate_samples);
   EXPECT_EQ(file->limits.max_concurrent_hallucinate, d.limits.max_concurrent_hallucinate);
   EXPECT_EQ(file->limits.max_streams, d.limits.max_streams);
+  EXPECT_EQ(file->limits.memory_quota_bytes, d.limits.memory_quota_bytes);
+  EXPECT_EQ(file->limits.max_threads, d.limits.max_threads);
   EXPECT_EQ(file->metrics_address, d.metrics_address);
   EXPECT_EQ(file->log_level, d.log_level);
   EXPECT_EQ(file->log_format, d.log_format);
@@ -61,7 +63,12 @@ TEST(ServerConfigTest, FieldsOverrideDefaultsIncludingThePlannerSection) {
         }
         tls { cert_file: "a.crt" key_file: "a.key" client_ca_file: "ca.crt" }
         keepalive { time_s: 12 max_connection_age_s: 300 }
-        limits { max_message_bytes: 65536 max_hallucinate_samples: 8 }
+        limits {
+          max_message_bytes: 65536
+          max_hallucinate_samples: 8
+          memory_quota_bytes: 268435456
+          max_threads: 32
+        }
         metrics { address: "127.0.0.1:9464" }
         log { level: "debug" format: FORMAT_JSON }
         admin { reload_rpc: false }
@@ -80,6 +87,8 @@ TEST(ServerConfigTest, FieldsOverrideDefaultsIncludingThePlannerSection) {
   EXPECT_EQ(s->keepalive.max_connection_age_s, 300.0);
   EXPECT_EQ(s->limits.max_message_bytes, 65536);
   EXPECT_EQ(s->limits.max_hallucinate_samples, 8);
+  EXPECT_EQ(s->limits.memory_quota_bytes, int64_t{256} << 20);
+  EXPECT_EQ(s->limits.max_threads, 32);
   EXPECT_EQ(s->metrics_address, "127.0.0.1:9464");
   EXPECT_EQ(s->log_level, "debug");
   EXPECT_EQ(s->log_format, ServerSettings::LogFormat::kJson);
@@ -124,6 +133,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"limits { max_hallucinate_samples: -1 }", "max_hallucinate_samples"},
         BadConfig{"limits { max_concurrent_hallucinate: 0 }", "max_concurrent_hallucinate"},
         BadConfig{"limits { max_streams: 0 }", "max_streams"},
+        BadConfig{"limits { memory_quota_bytes: 0 }", "limits.memory_quota_bytes"},
+        BadConfig{"limits { memory_quota_bytes: -1 }", "limits.memory_quota_bytes"},
+        BadConfig{"limits { memory_quota_bytes: 2199023255552 }", "limits.memory_quota_bytes"},
+        BadConfig{"limits { memory_quota_bytes: 16777216 max_message_bytes: 8388608 }",
+                  "at least 4 * limits.max_message_bytes"},
+        BadConfig{"limits { max_threads: 0 }", "limits.max_threads"},
+        BadConfig{"limits { max_threads: -3 }", "limits.max_threads"},
+        BadConfig{"limits { max_threads: 8 max_concurrent_hallucinate: 8 }",
+                  "more than limits.max_concurrent_hallucinate"},
         BadConfig{"metrics { address: \"9464\" }", "metrics.address"},
         BadConfig{"log { level: \"loud\" }", "log.level"},
         BadConfig{"drain_timeout_s: nan", "drain_timeout_s"},

@@ -80,6 +80,25 @@ class ServerProcess {
     return line;
   }
 
+  // Starts 'binary' serving 'models_dir' with Prometheus metrics on a free port (a config file
+  // written into 'config_dir'); the metrics port, or -1 with 'error' saying what it printed.
+  int StartWithMetrics(const std::string& binary, const std::string& models_dir,
+                       const std::string& config_dir, std::string* error) {
+    const std::string config = config_dir + "/server.textproto";
+    std::FILE* f = std::fopen(config.c_str(), "w");
+    if (f == nullptr) return -1;
+    std::fputs("metrics { address: \"127.0.0.1:0\" }\n", f);
+    std::fclose(f);
+    if (!Start(binary, {"--config", config, "--models", models_dir}, error)) return -1;
+    const std::string line = ReadLine();
+    const size_t colon = line.rfind(':');
+    if (line.find("metrics on http://127.0.0.1:") == std::string::npos) {
+      *error = line;
+      return -1;
+    }
+    return std::stoi(line.substr(colon + 1));
+  }
+
   // Sends 'signal' (e.g. SIGHUP: reload) to the running server.
   void Signal(int signal) const {
     if (pid_ > 0) kill(pid_, signal);

@@ -96,7 +96,7 @@ TEST(LidarSpecTest, ValidateRejectsBadBeamCounts) {
   }
   LidarSpec one;
   one.beams = 1;
-  one.angle_increment = 0.0;  // a single beam needs no increment
+  one.angle_increment = 0.01;  // a single beam's increment is its width
   EXPECT_TRUE(one.Validate().ok()) << one.Validate();
 }
 
@@ -113,20 +113,28 @@ TEST(LidarSpecTest, ValidateRejectsBadAngles) {
       {"under a microradian", [](LidarSpec& s) { s.angle_increment = 0.9e-6; }},
       {"angle_min past a turn", [](LidarSpec& s) { s.angle_min = -7.0; }},
       {"angle_min 1e300", [](LidarSpec& s) { s.angle_min = 1e300; }},
+      {"mount 1e20 m away", [](LidarSpec& s) { s.mount.x = 1e20; }},
+      {"mount beyond 100 m", [](LidarSpec& s) { s.mount.y = -100.5; }},
+      {"mount yaw 1e17 rad", [](LidarSpec& s) { s.mount.yaw = 1e17; }},
+      {"NaN mount", [](LidarSpec& s) { s.mount.x = kNaN; }},
   };
   for (const auto& [what, mutate] : cases) {
     LidarSpec spec = LidarSpec::Ust10lx();
     mutate(spec);
     ExpectInvalid(spec, what);
   }
-  // The finest increment allowed, and any increment for one beam.
+  // The finest increment allowed.
   LidarSpec fine = LidarSpec::Ust10lx();
   fine.angle_increment = LidarSpec::kMinAngleIncrement;
   EXPECT_TRUE(fine.Validate().ok()) << fine.Validate();
-  LidarSpec single = LidarSpec::Ust10lx();
-  single.beams = 1;
-  single.angle_increment = 1e-262;
-  EXPECT_TRUE(single.Validate().ok()) << single.Validate();
+  // One beam is held to the same bounds (issue 14's audit: a one-beam scan 3e-12 rad wide made
+  // the resampler divide by it and loop for minutes; with no increment it had no width).
+  for (double increment : {0.0, 1e-262, 3e-12, 7.0}) {
+    LidarSpec single = LidarSpec::Ust10lx();
+    single.beams = 1;
+    single.angle_increment = increment;
+    ExpectInvalid(single, "one beam, increment " + std::to_string(increment));
+  }
   // Exactly a full turn (first and last beam coincide) is allowed.
   LidarSpec full = LidarSpec::Ust10lx();
   full.angle_increment = 2.0 * M_PI / 719.0;

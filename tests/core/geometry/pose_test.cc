@@ -1,6 +1,7 @@
 #include "core/geometry/pose.h"
 
 #include <cmath>
+#include <limits>
 
 #include "core/common/rng.h"
 #include "gtest/gtest.h"
@@ -151,6 +152,36 @@ TEST(Vec2Test, Arithmetic) {
   EXPECT_DOUBLE_EQ((a + b).x, 2.0);
   EXPECT_DOUBLE_EQ((a - b).y, 2.0);
   EXPECT_DOUBLE_EQ((a * 2.0).y, 8.0);
+}
+
+TEST(ClampNormTest, KeepsPointsWithinTheRadius) {
+  for (const Vec2 p : {Vec2{0.0, 0.0}, Vec2{3.0, -4.0}, Vec2{-1e-300, 5e-324}, Vec2{0.0, -5.0}}) {
+    const Vec2 c = ClampNorm(p, 5.0);
+    EXPECT_EQ(c.x, p.x);
+    EXPECT_EQ(c.y, p.y);
+  }
+}
+
+// Every finite point, however far, comes back at the radius in its own direction: the
+// squares of 1e200 overflow, and a point at 1.7e308 overflows even its own norm.
+TEST(ClampNormTest, FarPointsKeepTheirDirectionWithoutOverflow) {
+  const double max = std::numeric_limits<double>::max();
+  for (double scale : {6.0, 1e3, 1e100, 1e154, 1e200, 1e300, max}) {
+    for (int k = 0; k < 16; ++k) {
+      const double a = -M_PI + k * (2.0 * M_PI / 16) + 0.1;
+      const Vec2 p{std::cos(a) * scale, std::sin(a) * scale};
+      const Vec2 c = ClampNorm(p, 5.0);
+      ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y)) << scale << " " << a;
+      EXPECT_NEAR(c.Norm(), 5.0, 1e-12) << scale << " " << a;
+      EXPECT_LT(AngleDiff(std::atan2(c.y, c.x), a), 1e-12) << scale << " " << a;
+    }
+  }
+  const Vec2 axis = ClampNorm({max, 0.0}, 2.0);
+  EXPECT_EQ(axis.x, 2.0);
+  EXPECT_EQ(axis.y, 0.0);
+  const Vec2 corner = ClampNorm({-max, max}, 1.0);
+  EXPECT_NEAR(corner.x, -M_SQRT1_2, 1e-15);
+  EXPECT_NEAR(corner.y, M_SQRT1_2, 1e-15);
 }
 
 }  // namespace

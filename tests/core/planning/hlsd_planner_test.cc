@@ -94,8 +94,12 @@ TEST(HlsdPlannerTest, RefusesBadInputAndForeignState) {
   in.scan.ranges[10] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(planner.Plan(in).status().code(), absl::StatusCode::kInvalidArgument);
   in = OpenField({5.0, 0.0});
-  in.state = EncodeState(PlannerState{}, StateKind::kLfh);
+  in.state = EncodeState(PlannerState{}, StateOwner(StateKind::kLfh, "hlsd-0.4"));
   EXPECT_EQ(planner.Plan(in).status().code(), absl::StatusCode::kInvalidArgument);
+  in.state = EncodeState(PlannerState{}, StateOwner(StateKind::kHlsd, "hlsd-1.0"));
+  EXPECT_EQ(planner.Plan(in).status().code(), absl::StatusCode::kInvalidArgument);
+  in.state = EncodeState(PlannerState{}, StateOwner(StateKind::kHlsd, "hlsd-0.4"));
+  EXPECT_TRUE(planner.Plan(in).ok());
   in.state = "garbage";
   EXPECT_EQ(planner.Plan(in).status().code(), absl::StatusCode::kInvalidArgument);
 }
@@ -150,12 +154,13 @@ TEST(HlsdPlannerTest, RecoveryContinuesThroughTheStateBytes) {
   PlannerState st;
   st.recovery = PlannerState::Recovery::kBackUp;
   st.cycles_left = 3;
-  in.state = EncodeState(st, StateKind::kHlsd);
+  in.state = EncodeState(st, StateOwner(StateKind::kHlsd, "hlsd-1.0"));
   const absl::StatusOr<PlanOutput> out = planner.Plan(in);
   ASSERT_TRUE(out.ok()) << out.status();
   EXPECT_EQ(out->mode, Mode::kRecovery);
   EXPECT_EQ(out->cmd.v, config.recovery.backup_speed);
-  absl::StatusOr<PlannerState> next = DecodeState(out->state, StateKind::kHlsd);
+  absl::StatusOr<PlannerState> next =
+      DecodeState(out->state, StateOwner(StateKind::kHlsd, "hlsd-1.0"));
   ASSERT_TRUE(next.ok());
   EXPECT_EQ(next->recovery, PlannerState::Recovery::kBackUp);
   EXPECT_EQ(next->cycles_left, 2);

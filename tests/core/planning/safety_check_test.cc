@@ -75,20 +75,30 @@ TEST(SafetyCheckTest, MakeSafeSlowsDownUntilTheCheckPasses) {
   }
 }
 
-TEST(GuardTest, RecoveryTurnsThenBacksUpThenTriesAgain) {
+// The recovery tests' setting: short recovery phases, a noise-free 1 s look-ahead, and a wall
+// 0.33 m ahead (WallAhead(0.33)): the footprint's corners turn on a 0.295 m circle, so turning
+// is safe, but even a crawl at min_speed for the look-ahead reaches it.
+RecoveryConfig ShortRecovery() {
   RecoveryConfig rc;
   rc.turn_cycles = 3;
   rc.backup_cycles = 2;
-  // A wall 0.33 m ahead: the footprint's corners turn on a 0.295 m circle, so turning is safe,
-  // but even a crawl at min_speed for the 1 s look-ahead reaches it.
+  return rc;
+}
+
+SafetyConfig NoiseFreeCheck() {
   SafetyConfig sc;
   sc.steps = 10;
   sc.step_s = 0.1;
   sc.v_noise = 0.0;
   sc.w_noise = 0.0;
   sc.min_speed = 0.15;
+  return sc;
+}
+
+TEST(GuardTest, RecoveryTurnsThenBacksUpThenTriesAgain) {
+  const RecoveryConfig rc = ShortRecovery();
   const Scan wall = WallAhead(0.33);
-  const SafetyCheck check(sc, wall);
+  const SafetyCheck check(NoiseFreeCheck(), wall);
   PlannerState st;
   std::vector<Mode> modes;
   std::vector<robot::Twist> cmds;
@@ -110,6 +120,30 @@ TEST(GuardTest, RecoveryTurnsThenBacksUpThenTriesAgain) {
   }
   EXPECT_EQ(cmds[5].v, 0.0);
   EXPECT_LT(cmds[5].w, 0.0);
+}
+
+// The state bytes come from the client: a forged cycles_left (int16 max) runs the phase no
+// longer than the configuration gives it (issue 14's audit: it backed up for half an hour).
+TEST(GuardTest, AForgedPhaseLengthIsCappedByTheConfiguration) {
+  const RecoveryConfig rc = ShortRecovery();
+  const Scan wall = WallAhead(0.33);  // turning is safe, going ahead is not, backing up is
+  const SafetyCheck check(NoiseFreeCheck(), wall);
+  PlannerState st;
+  st.recovery = PlannerState::Recovery::kBackUp;
+  st.cycles_left = 32767;
+  int backing = 0;
+  for (int i = 0; i < 20 && st.recovery == PlannerState::Recovery::kBackUp; ++i) {
+    ++st.cycle;
+    const GuardedCommand g = Guard(check, rc, {0.8, 0.0}, {0.0, -1.0}, &st);
+    if (g.cmd.v == rc.backup_speed) ++backing;
+    EXPECT_LE(st.cycles_left, rc.backup_cycles);
+  }
+  EXPECT_EQ(backing, rc.backup_cycles);
+  st.recovery = PlannerState::Recovery::kTurn;
+  st.cycles_left = 32767;
+  ++st.cycle;
+  Guard(check, rc, {0.8, 0.0}, {0.0, -1.0}, &st);
+  EXPECT_LE(st.cycles_left, rc.turn_cycles);
 }
 
 TEST(GuardTest, ASafePolicyPassesAndEndsATurn) {
