@@ -8,7 +8,8 @@ mirage_library(bridge_core
     bridge_config.cc
     control_loop.cc
     latency_histogram.cc
-  DEPS mirage::navigation mirage::proto_convert mirage::logging mirage::service_client)
+  DEPS mirage::navigation mirage::proto_convert mirage::sim_model mirage::logging
+       mirage::service_client)
 
 # The link to the planning servers: round-robin over replicas, retry, backoff, PlanStream sessions.
 mirage_library(bridge_link

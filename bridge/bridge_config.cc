@@ -94,6 +94,9 @@ absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(m.sim(), walls, c.sim.walls);
   MIRAGE_APPLY(m.sim(), real_time, c.sim.real_time);
   MIRAGE_APPLY(m.sim(), seed, c.sim.seed);
+  MIRAGE_APPLY(m.sim(), model, c.sim.model.sim);
+  MIRAGE_APPLY(m.sim(), outline, c.sim.model.outline);
+  MIRAGE_APPLY(m.sim(), physics_config, c.sim.model.physics_config);
 
   const pb::RosRobotConfig& r = m.ros();
   MIRAGE_APPLY(r, scan_topic, c.ros.scan_topic);

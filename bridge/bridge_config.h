@@ -8,6 +8,7 @@
 #include "bridge/control_loop.h"
 #include "bridge/planner_link.h"
 #include "core/geometry/pose.h"
+#include "proto/convert/sim_model.h"
 
 namespace mirage::bridge {
 
@@ -22,6 +23,7 @@ struct BridgeSettings {
     std::string walls;  // empty: WORLD's folder/../containment_walls.txt
     bool real_time = false;
     uint64_t seed = 1;
+    proto_convert::SimModelOptions model;  // robot model, outline, physics config
   } sim;
 
   struct Ros {

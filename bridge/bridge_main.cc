@@ -21,6 +21,7 @@
 #include "client/render/world_map.h"
 #include "core/common/version.h"
 #include "core/sim/episode.h"
+#include "proto/convert/sim_model_flags.h"
 #include "server/logging.h"
 #ifdef MIRAGE_HAVE_ROS
 #include "bridge/ros/ros_robot.h"
@@ -39,6 +40,8 @@ struct Flags {
   std::vector<std::string> servers;
   bool stream = false;
   bool real_time = false;
+  // --sim, --outline, --physics-config: each replaces the config's value when given.
+  mirage::proto_convert::SimModelOptions sim_model{"", "", ""};
   std::string trajectory_out;
   std::string picture_out;
   std::string log_level;
@@ -91,6 +94,11 @@ int RunSim(const bridge::BridgeSettings& s, const Flags& flags, bridge::PlannerL
   options.episode.seed = s.sim.seed;
   options.episode.control_period = s.loop.period();
   options.real_time = s.sim.real_time;
+  if (absl::Status st = mirage::proto_convert::ApplySimModel(s.sim.model, &options.episode);
+      !st.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(st.message()).c_str());
+    return 2;
+  }
   absl::StatusOr<std::unique_ptr<bridge::SimRobot>> robot =
       bridge::SimRobot::FromWorldFile(world, walls, options);
   if (!robot.ok()) {
@@ -99,7 +107,10 @@ int RunSim(const bridge::BridgeSettings& s, const Flags& flags, bridge::PlannerL
   }
   bridge::ControlLoop loop(s.loop, robot->get(), link);
   logging::Info("driving the simulated robot",
-                {{"world", world}, {"policy", s.loop.policy}, {"real_time", s.sim.real_time}});
+                {{"world", world},
+                 {"policy", s.loop.policy},
+                 {"sim", mirage::proto_convert::DescribeSimModel(s.sim.model)},
+                 {"real_time", s.sim.real_time}});
   if (absl::Status st = loop.Run(g_stop); !st.ok()) {
     std::fprintf(stderr, "mirage-bridge: %s\n", std::string(st.message()).c_str());
     return 1;
@@ -178,6 +189,11 @@ int Run(const Flags& flags) {
   if (!flags.servers.empty()) s->link.servers = flags.servers;
   if (flags.stream) s->link.stream = true;
   if (flags.real_time) s->sim.real_time = true;
+  if (!flags.sim_model.sim.empty()) s->sim.model.sim = flags.sim_model.sim;
+  if (!flags.sim_model.outline.empty()) s->sim.model.outline = flags.sim_model.outline;
+  if (!flags.sim_model.physics_config.empty()) {
+    s->sim.model.physics_config = flags.sim_model.physics_config;
+  }
   if (!flags.log_level.empty()) s->log_level = flags.log_level;
   if (absl::Status v = s->Validate(); !v.ok()) {
     std::fprintf(stderr, "mirage-bridge: %s\n", std::string(v.message()).c_str());
@@ -234,6 +250,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_flag("--stream", flags.stream, "One PlanStream session per server instead of unary");
   app.add_flag("--real-time", flags.real_time, "Simulator: pace with the wall clock");
+  mirage::proto_convert::AddSimModelOptions(&app, &flags.sim_model);  // the simulator's robot
   app.add_option("--trajectory", flags.trajectory_out, "Simulator: write the trajectory CSV");
   app.add_option("--picture", flags.picture_out, "Simulator: draw the run (PNG or SVG)");
   app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error or off");

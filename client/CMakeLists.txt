@@ -42,12 +42,8 @@ mirage_library(commands
     commands/server_options.cc
     commands/render_command.cc
     commands/train_command.cc
-  DEPS mirage::render mirage::proto_convert mirage::eval mirage::planning mirage::service_client
-       CLI11::CLI11)
-if(MIRAGE_WITH_PHYSICS)
-  target_link_libraries(mirage_commands PUBLIC mirage::physics)
-  target_compile_definitions(mirage_commands PRIVATE MIRAGE_WITH_PHYSICS=1)
-endif()
+  DEPS mirage::render mirage::proto_convert mirage::sim_model mirage::eval mirage::planning
+       mirage::service_client CLI11::CLI11)
 
 add_executable(mirage mirage_main.cc)
 target_link_libraries(mirage PRIVATE mirage::commands)

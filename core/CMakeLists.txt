@@ -64,8 +64,10 @@ mirage_library(sim
     sim/barn_metric.cc
     sim/barn_world.cc
     sim/episode.cc
+    sim/jackal_model.cc
     sim/lidar_simulator.cc
     sim/robot_model.cc
+    sim/robot_outline.cc
   DEPS mirage::robot)
 
 # The physics simulator: a Jackal in MuJoCo (skid-steer, torque limits, friction, contacts),
@@ -73,7 +75,6 @@ mirage_library(sim
 if(MIRAGE_WITH_PHYSICS)
   mirage_library(physics
     SOURCES
-      sim/jackal_model.cc
       sim/physics_model.cc
       sim/physics_robot.cc
     DEPS mirage::sim mirage::robot mirage::common absl::status absl::statusor absl::strings

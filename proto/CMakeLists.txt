@@ -2,7 +2,7 @@
 
 add_library(mirage_proto STATIC mirage/config/v1/pipeline.proto mirage/config/v1/navigation.proto
             mirage/config/v1/planner.proto mirage/config/v1/server.proto
-            mirage/config/v1/bridge.proto
+            mirage/config/v1/bridge.proto mirage/config/v1/physics.proto
             mirage/model/v1/model.proto mirage/v1/planner_service.proto
             mirage/v1/admin_service.proto)
 add_library(mirage::proto ALIAS mirage_proto)
@@ -17,10 +17,20 @@ mirage_library(proto_convert
     convert/config_text.cc
     convert/hallucinate_request.cc
     convert/model_file.cc
+    convert/physics_config.cc
     convert/pipeline_config.cc
     convert/plan_request.cc
     convert/planner_config.cc
-  DEPS mirage::proto mirage::hallucination mirage::nn mirage::planning)
+  DEPS mirage::proto mirage::hallucination mirage::nn mirage::planning mirage::sim)
+
+# Which simulated robot a run drives (kinematic or MuJoCo, its outline, the physics config), for
+# mirage eval, mirage-bridge --robot sim and mirage-ros-sim.
+mirage_library(sim_model SOURCES convert/sim_model.cc
+  DEPS mirage::proto_convert mirage::sim CLI11::CLI11)
+if(MIRAGE_WITH_PHYSICS)
+  target_link_libraries(mirage_sim_model PUBLIC mirage::physics)
+  target_compile_definitions(mirage_sim_model PRIVATE MIRAGE_WITH_PHYSICS=1)
+endif()
 
 # The planning service's gRPC stubs (mirage.v1.Planner). Only server/, client/ and the robot
 # bridge link them; core never does.

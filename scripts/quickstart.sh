@@ -4,12 +4,14 @@
 # a hallucination-trained policy through that server; prints the outcome (reached or not, BARN
 # time and score) and where the trajectory and its picture are.
 # Usage: scripts/quickstart.sh [--world N] [--policy NAME] [--server HOST:PORT] [--stream]
-#                              [--real-time]
+#                              [--real-time] [--sim kinematic|physics] [--outline KIND]
 #   --world N        the BARN world (a number of ../shared/barn/worlds), default 1
 #   --policy NAME    lfh-1.0 (default), lfh-0.4, hlsd-1.0, hlsd-0.4, hlsd-*-safety, dwa
 #   --server H:P     use a running server (repeat for replicas) instead of starting one
 #   --stream         PlanStream sessions instead of unary requests
 #   --real-time      pace the simulation with the wall clock (a 15 s drive takes 15 s)
+#   --sim MODEL      kinematic (default) or physics (the MuJoCo Jackal; docs/physics.md)
+#   --outline KIND   collision outline: jackal (chassis and wheels, default), chassis, fenders
 set -euo pipefail
 cd "$(dirname "$0")/.."
 WORLD=1
@@ -22,7 +24,8 @@ while [ $# -gt 0 ]; do
     --policy) POLICY="$2"; shift 2 ;;
     --server) SERVERS+=("$2"); shift 2 ;;
     --stream|--real-time) EXTRA+=("$1"); shift ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    --sim|--outline) EXTRA+=("$1" "$2"); shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "quickstart: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done

@@ -50,5 +50,6 @@ target_compile_definitions(mirage_bridge_ros INTERFACE MIRAGE_HAVE_ROS=1)
 
 # The simulated robot on the ROS side: a BARN world in real time behind scan/odom/cmd_vel.
 add_executable(mirage-ros-sim mirage_ros_sim.cc)
-target_link_libraries(mirage-ros-sim PRIVATE mirage::bridge_ros mirage::sim CLI11::CLI11)
+target_link_libraries(mirage-ros-sim PRIVATE mirage::bridge_ros mirage::sim mirage::sim_model
+                                             CLI11::CLI11)
 mirage_set_warnings(mirage-ros-sim)

@@ -33,6 +33,7 @@
 #include "bridge/ros/ros_convert.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/episode.h"
+#include "proto/convert/sim_model_flags.h"
 
 namespace {
 
@@ -52,6 +53,7 @@ struct Flags {
   std::string base_frame = "base_link";
   std::string laser_frame = "laser";
   std::string trajectory_out;
+  mirage::proto_convert::SimModelOptions sim_model;  // --sim, --outline, --physics-config
 };
 
 // A world given as a number (world_NNN.txt of the shared worlds: $MIRAGE_SHARED_DIR/barn/
@@ -95,6 +97,10 @@ int Run(const Flags& flags) {
   sim::EpisodeConfig config;
   config.control_period = 1.0 / flags.rate_hz;
   config.seed = flags.seed;
+  if (absl::Status s = mirage::proto_convert::ApplySimModel(flags.sim_model, &config); !s.ok()) {
+    std::fprintf(stderr, "mirage-ros-sim: %s\n", std::string(s.message()).c_str());
+    return 1;
+  }
   if (absl::Status s = config.Validate(); !s.ok()) {
     std::fprintf(stderr, "mirage-ros-sim: %s\n", std::string(s.message()).c_str());
     return 1;
@@ -135,10 +141,11 @@ int Run(const Flags& flags) {
 
   sim::Episode episode(*world, config);
   const int world_index = world->index;
-  std::printf("mirage-ros-sim: world %d at %g Hz; publishing %s %s%s%s, listening on %s\n",
-              world_index, flags.rate_hz, scan_pub.getTopic().c_str(), odom_pub.getTopic().c_str(),
-              flags.publish_goal ? " " : "", flags.publish_goal ? goal_pub.getTopic().c_str() : "",
-              cmd_sub.getTopic().c_str());
+  std::printf(
+      "mirage-ros-sim: world %d at %g Hz, %s sim; publishing %s %s%s%s, listening on %s\n",
+      world_index, flags.rate_hz, mirage::proto_convert::DescribeSimModel(flags.sim_model).c_str(),
+      scan_pub.getTopic().c_str(), odom_pub.getTopic().c_str(), flags.publish_goal ? " " : "",
+      flags.publish_goal ? goal_pub.getTopic().c_str() : "", cmd_sub.getTopic().c_str());
   std::fflush(stdout);
 
   sensor_msgs::LaserScan scan;
@@ -235,6 +242,7 @@ int main(int argc, char** argv) {
   app.add_option("--base-frame", flags.base_frame, "odometry child frame")->capture_default_str();
   app.add_option("--laser-frame", flags.laser_frame, "frame of the scans")->capture_default_str();
   app.add_option("--trajectory", flags.trajectory_out, "write the run's trajectory CSV here");
+  mirage::proto_convert::AddSimModelOptions(&app, &flags.sim_model);
   CLI11_PARSE(app, argc, argv);
   return Run(flags);
 }

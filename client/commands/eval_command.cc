@@ -15,9 +15,6 @@
 #include <thread>
 #include <vector>
 
-#if MIRAGE_WITH_PHYSICS
-#include "core/sim/physics_model.h"
-#endif
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -31,6 +28,7 @@
 #include "core/planning/planner_factory.h"
 #include "proto/convert/model_file.h"
 #include "proto/convert/planner_config.h"
+#include "proto/convert/sim_model_flags.h"
 
 namespace mirage::client {
 namespace {
@@ -249,7 +247,7 @@ absl::StatusOr<eval::Summary> EvaluatePolicy(const EvalPolicy& policy,
       }
       render::WorldMapOptions picture;
       picture.title = absl::StrFormat("BARN world %d: %s", worlds[w].index, policy.name);
-      picture.collision_box = config.episode.collision_box;
+      picture.collision_outline = config.episode.collision_outline;
       const std::string path = absl::StrFormat("%s/pictures/world_%03d.png", dir, worlds[w].index);
       if (absl::Status s = render::RenderWorldMap(path, worlds[w], drawn, picture); !s.ok()) {
         return s;
@@ -284,14 +282,8 @@ int RunEval(const EvalOptions& o) {
   eval::ClosedLoopConfig config;
   config.global_path = !o.no_global_path;
   config.max_speed = o.max_speed;
-  if (o.sim == "physics") {
-#if MIRAGE_WITH_PHYSICS
-    config.episode.robot_model = sim::PhysicsModelFactory(sim::JackalConfig{});
-#else
-    return ReportError("eval", absl::FailedPreconditionError(
-                                   "--sim physics: this mirage was built without the physics "
-                                   "simulator (MIRAGE_WITH_PHYSICS=OFF)"));
-#endif
+  if (absl::Status s = proto_convert::ApplySimModel(o.sim_model, &config.episode); !s.ok()) {
+    return ReportError("eval", s);
   }
   absl::StatusOr<navigation::NavigatorConfig> navigator =
       proto_convert::LoadNavigationConfig(o.navigation_config, config.navigator);
@@ -387,11 +379,7 @@ void RegisterEval(CLI::App* app, int* exit_code) {
   cmd->add_option("--out,-o", options->out, "Output folder (one subfolder per policy)")->required();
   cmd->add_flag("--no-global-path", options->no_global_path,
                 "Send the goal only, not the navigator's global path");
-  cmd->add_option("--sim", options->sim,
-                  "The robot model: kinematic (a unicycle that follows every command; default) "
-                  "or physics (the MuJoCo Jackal: skid-steer slip, torque limits, drifting "
-                  "odometry, contacts of chassis and wheels)")
-      ->check(CLI::IsMember({"kinematic", "physics"}));
+  proto_convert::AddSimModelOptions(cmd, &options->sim_model);
   cmd->add_option("--max-speed", options->max_speed,
                   "Speed cap sent with every request, m/s (0: the planner's own)")
       ->check(CLI::Range(0.0, 10.0));

@@ -9,6 +9,7 @@
 #include "absl/status/status.h"
 #include "core/eval/evaluation.h"
 #include "core/planning/planner.h"
+#include "proto/convert/sim_model.h"
 
 namespace mirage::client {
 
@@ -27,7 +28,7 @@ struct EvalOptions {
   std::string out;
   bool no_global_path = false;
   double max_speed = 0.0;
-  std::string sim = "kinematic";  // the robot model: "kinematic" or "physics" (MuJoCo)
+  proto_convert::SimModelOptions sim_model;  // --sim, --outline, --physics-config
   bool pictures = false;          // always draw pictures
   bool no_pictures = false;       // never (neither: when at most kAutoPictureWorlds worlds)
   bool quiet = false;

@@ -70,12 +70,15 @@ std::string Caption(const WorldMapRun& run) {
   return absl::StrFormat("%s: unfinished at %.2f s", run.label, r.time);
 }
 
-void BoxOutline(Canvas& canvas, const MapView& view, const geometry::Footprint& box,
+// The robot's outline at 'pose', part by part.
+void BoxOutline(Canvas& canvas, const MapView& view, const sim::RobotOutline& outline,
                 const geometry::Pose2& pose, const Colour& fill, const Colour& edge, double width) {
-  const geometry::OrientedBox b = box.At(pose);
-  std::vector<PixelPoint> corners;
-  for (int k = 0; k < 4; ++k) corners.push_back(view(b.Corner(k)));
-  canvas.Polygon(corners, fill, edge, width);
+  for (const sim::OutlinePart& part : outline.parts) {
+    const geometry::OrientedBox b = part.At(pose);
+    std::vector<PixelPoint> corners;
+    for (int k = 0; k < 4; ++k) corners.push_back(view(b.Corner(k)));
+    canvas.Polygon(corners, fill, edge, width);
+  }
 }
 
 // A dashed circle of 'radius' pixels.
@@ -116,7 +119,7 @@ void DrawMapFrame(Canvas& canvas, const MapView& view, const MetricBounds& b, do
 
 // Each run's path (points closer than half a pixel merged) and its end marker.
 void DrawRun(Canvas& canvas, const MapView& view, const WorldMapRun& run,
-             const geometry::Footprint& box) {
+             const sim::RobotOutline& box) {
   const sim::EpisodeResult& r = *run.result;
   if (r.trajectory.empty()) return;
   const Colour& c = OutcomeColour(r);
@@ -264,8 +267,8 @@ void DrawPicture(cairo_t* cr, const Layout& l, const MetricBounds& b, const sim:
   canvas.Dot(goal, 4.0 * u, kGoalColour);
   canvas.Text("goal", {goal.u, goal.v - world.goal_tolerance * view.scale - 0.4 * f}, 0.85 * f,
               kGoalColour, Canvas::HAlign::kCentre, Canvas::VAlign::kBottom, true);
-  for (const WorldMapRun& run : runs) DrawRun(canvas, view, run, options.collision_box);
-  BoxOutline(canvas, view, options.collision_box, world.start, kPaperColour.WithAlpha(0.6),
+  for (const WorldMapRun& run : runs) DrawRun(canvas, view, run, options.collision_outline);
+  BoxOutline(canvas, view, options.collision_outline, world.start, kPaperColour.WithAlpha(0.6),
              kInkColour, 1.5 * u);
   const PixelPoint start = view(world.start.Position());
   const PixelPoint ahead = view(world.start.Transform({0.5, 0.0}));
@@ -314,8 +317,7 @@ absl::Status RenderWorldMap(const std::string& path, const sim::BarnWorld& world
           absl::StrCat("world map run '", run.label, "' has no result"));
     }
   }
-  const geometry::OrientedBox box = options.collision_box.At({});
-  const MetricBounds bounds = WorldBounds(world, runs, box.BoundingRadius());
+  const MetricBounds bounds = WorldBounds(world, runs, options.collision_outline.BoundingRadius());
   const std::vector<LegendEntry> legend = Legend(runs);
   // Text widths need a Cairo context: measure on a scratch surface.
   cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);

@@ -6,8 +6,7 @@
 
 #include "absl/status/status.h"
 #include "client/render/style.h"
-#include "core/geometry/footprint.h"
-#include "core/sim/barn_metric.h"
+#include "core/sim/robot_outline.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/episode.h"
 
@@ -30,7 +29,7 @@ struct WorldMapRun {
 struct WorldMapOptions {
   int width_px = 1400;
   std::string title;
-  geometry::Footprint collision_box = sim::JackalCollisionBox();
+  sim::RobotOutline collision_outline = sim::JackalOutline(sim::OutlineKind::kJackal);
 };
 
 // Draws a BARN world to 'path' (PNG for ".png", SVG for ".svg") in the world frame, turned so

@@ -96,7 +96,8 @@ ReplayResult ReplayTrajectory(const sim::BarnWorld& world,
         (position - world.start.Position()).Norm() >= config.timer_start_distance) {
       timer_start = p.t;
     }
-    const bool contact = sim::Collides(config.collision_box, {p.x, p.y, p.yaw}, world.obstacles);
+    const bool contact =
+        sim::Collides(config.collision_outline, {p.x, p.y, p.yaw}, world.obstacles);
     const bool arrived = (position - world.goal).Norm() <= world.goal_tolerance;
     if (!contact && !arrived) continue;
     r.end_row = k;

@@ -7,10 +7,10 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/geometry/footprint.h"
 #include "core/sim/barn_metric.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/episode.h"
+#include "core/sim/robot_outline.h"
 
 namespace mirage::eval {
 
@@ -24,9 +24,10 @@ absl::StatusOr<std::vector<sim::TrajectoryPoint>> ParseTrajectoryCsv(absl::strin
 // Reads and parses a trajectory file (errors name the path).
 absl::StatusOr<std::vector<sim::TrajectoryPoint>> ReadTrajectoryCsv(const std::string& path);
 
-// How a trajectory is judged: the robot's collision box and where the BARN timer starts.
+// How a trajectory is judged: the robot's collision outline (the whole Jackal, chassis and
+// wheels, by default) and where the BARN timer starts.
 struct ReplayConfig {
-  geometry::Footprint collision_box = sim::JackalCollisionBox();
+  sim::RobotOutline collision_outline = sim::JackalOutline(sim::OutlineKind::kJackal);
   double timer_start_distance = 0.1;  // metres from the world's start
 };
 
@@ -44,10 +45,10 @@ struct ReplayResult {
 };
 
 // Re-judges 'trajectory' in 'world' as the simulator does, row by row: the timer starts at the
-// first row timer_start_distance from world.start; the run ends at the first row where the box
-// touches a cylinder (collision) or the centre is within goal_tolerance of the goal (success).
-// An end at or past time_limit on the timer (the run clock while the timer has not started)
-// is a timeout instead, and so is a trajectory that stops without an event once the limit
+// first row timer_start_distance from world.start; the run ends at the first row where any part of
+// the outline touches a cylinder (collision) or the centre is within goal_tolerance of the goal
+// (success). An end at or past time_limit on the timer (the run clock while the timer has not
+// started) is a timeout instead, and so is a trajectory that stops without an event once the limit
 // (less the file's 0.1 ms time resolution) has passed; one that stops sooner is 'incomplete'.
 ReplayResult ReplayTrajectory(const sim::BarnWorld& world,
                               const std::vector<sim::TrajectoryPoint>& trajectory,

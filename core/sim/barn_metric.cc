@@ -21,11 +21,4 @@ bool Collides(const geometry::Footprint& footprint, const geometry::Pose2& pose,
   return false;
 }
 
-geometry::Footprint JackalCollisionBox() {
-  geometry::Footprint f;
-  f.length = 0.42;
-  f.width = 0.31;
-  return f;
-}
-
 }  // namespace mirage::sim

@@ -6,6 +6,7 @@
 #include "core/geometry/footprint.h"
 #include "core/geometry/pose.h"
 #include "core/geometry/shapes.h"
+#include "core/sim/robot_outline.h"
 
 namespace mirage::sim {
 
@@ -15,11 +16,9 @@ namespace mirage::sim {
 double BarnScore(bool success, double time, double optimal_time, double low_clip);
 
 // True when the footprint placed at 'pose' touches any disc (closed sets: contact counts).
+// A run's collisions are checked with the robot's whole outline (sim/robot_outline.h).
 bool Collides(const geometry::Footprint& footprint, const geometry::Pose2& pose,
               const std::vector<geometry::Circle>& obstacles);
-
-// The Jackal's collision box in BARN (about 0.42 x 0.31 m, centred on the base).
-geometry::Footprint JackalCollisionBox();
 
 }  // namespace mirage::sim
 

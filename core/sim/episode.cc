@@ -12,7 +12,7 @@ namespace mirage::sim {
 absl::Status EpisodeConfig::Validate() const {
   if (absl::Status s = limits.Validate(); !s.ok()) return s;
   if (absl::Status s = lidar.Validate(); !s.ok()) return s;
-  if (absl::Status s = collision_box.Validate(); !s.ok()) return s;
+  if (absl::Status s = collision_outline.Validate(); !s.ok()) return s;
   if (!(control_period > 0.0 && control_period <= 1.0) || substeps < 1 || substeps > 1000 ||
       !(lidar_noise_std >= 0.0) || !(timer_start_distance >= 0.0)) {
     return absl::InvalidArgumentError(
@@ -28,7 +28,7 @@ Episode::Episode(BarnWorld world, const EpisodeConfig& config)
       rng_(config.seed),
       lidar_(config.lidar, config.lidar_noise_std),
       robot_(config.robot_model ? config.robot_model(world_.obstacles, world_.start, config.seed)
-                                : MakeKinematicModel(config.limits, config.collision_box,
+                                : MakeKinematicModel(config.limits, config.collision_outline,
                                                      world_.obstacles, world_.start)),
       dt_(config.control_period / config.substeps) {
   observation_.goal = world_.goal;

@@ -16,6 +16,7 @@
 #include "core/sim/barn_world.h"
 #include "core/sim/lidar_simulator.h"
 #include "core/sim/robot_model.h"
+#include "core/sim/robot_outline.h"
 
 namespace mirage::sim {
 
@@ -36,12 +37,13 @@ using Controller = std::function<robot::Twist(const Observation&)>;
 // How a run is simulated. Every control_period the controller is asked for a command; the
 // robot follows it for the period in 'substeps' slices. The robot is 'robot_model' when set
 // (the MuJoCo Jackal: sim/physics_model.h), else the kinematic unicycle within 'limits' whose
-// collision box is checked against every cylinder after each slice (0.5 cm apart at 1 m/s with
-// the defaults, so fast motion cannot pass through a 15 cm cylinder).
+// collision outline (the whole Jackal by default: chassis and wheels) is checked against every
+// cylinder after each slice (0.5 cm apart at 1 m/s with the defaults, so fast motion cannot
+// pass through a 15 cm cylinder).
 struct EpisodeConfig {
   double control_period = 0.05;
   int substeps = 10;
-  geometry::Footprint collision_box = JackalCollisionBox();
+  RobotOutline collision_outline = JackalOutline(OutlineKind::kJackal);
   robot::Limits limits;
   RobotModelFactory robot_model;  // empty: the kinematic unicycle
   geometry::LidarSpec lidar = geometry::LidarSpec::Ust10lx(30.0);

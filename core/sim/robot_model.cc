@@ -1,13 +1,13 @@
 #include "core/sim/robot_model.h"
 
-#include "core/sim/barn_metric.h"
+#include "core/sim/robot_outline.h"
 
 namespace mirage::sim {
 namespace {
 
 class KinematicModel final : public RobotModel {
  public:
-  KinematicModel(const robot::Limits& limits, const geometry::Footprint& outline,
+  KinematicModel(const robot::Limits& limits, const RobotOutline& outline,
                  const std::vector<geometry::Circle>& obstacles, const geometry::Pose2& start)
       : unicycle_(limits, start), outline_(outline), obstacles_(obstacles) {}
 
@@ -22,7 +22,7 @@ class KinematicModel final : public RobotModel {
 
  private:
   robot::Unicycle unicycle_;
-  geometry::Footprint outline_;
+  RobotOutline outline_;
   std::vector<geometry::Circle> obstacles_;
   bool collided_ = false;
 };
@@ -30,7 +30,7 @@ class KinematicModel final : public RobotModel {
 }  // namespace
 
 std::unique_ptr<RobotModel> MakeKinematicModel(const robot::Limits& limits,
-                                               const geometry::Footprint& outline,
+                                               const RobotOutline& outline,
                                                const std::vector<geometry::Circle>& obstacles,
                                                const geometry::Pose2& start) {
   return std::make_unique<KinematicModel>(limits, outline, obstacles, start);

@@ -6,10 +6,10 @@
 #include <memory>
 #include <vector>
 
-#include "core/geometry/footprint.h"
 #include "core/geometry/pose.h"
 #include "core/geometry/shapes.h"
 #include "core/robot/unicycle.h"
+#include "core/sim/robot_outline.h"
 
 namespace mirage::sim {
 
@@ -38,10 +38,10 @@ class RobotModel {
 using RobotModelFactory = std::function<std::unique_ptr<RobotModel>(
     const std::vector<geometry::Circle>& obstacles, const geometry::Pose2& start, uint64_t seed)>;
 
-// The kinematic unicycle within 'limits'; a collision is 'outline' at the pose touching any of
-// 'obstacles' (sim::Collides) after a Step.
+// The kinematic unicycle within 'limits'; a collision is any part of 'outline' at the pose
+// touching any of 'obstacles' (sim::Collides) after a Step.
 std::unique_ptr<RobotModel> MakeKinematicModel(const robot::Limits& limits,
-                                               const geometry::Footprint& outline,
+                                               const RobotOutline& outline,
                                                const std::vector<geometry::Circle>& obstacles,
                                                const geometry::Pose2& start);
 

@@ -98,7 +98,7 @@ Drive DriveThrough(const sim::BarnWorld& world, Navigator* navigator, double spe
                    uint64_t seed) {
   const LidarSpec spec = LidarSpec::Ust10lx(30.0);
   const sim::LidarSimulator lidar(spec, 0.001);
-  const geometry::Footprint box = sim::JackalCollisionBox();
+  const sim::RobotOutline box = sim::JackalOutline(sim::OutlineKind::kJackal);
   common::Rng rng(seed);
   std::vector<float> ranges;
   Pose2 pose = world.start;

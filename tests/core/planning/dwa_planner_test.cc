@@ -310,7 +310,7 @@ TEST(DwaPlannerTest, StopsShortOfAWallInsteadOfTouchingIt) {
 TEST(DwaPlannerTest, NeverPicksACollidingCommandInRandomScenes) {
   const DwaConfig config;
   const DwaPlanner planner(config, Lidar());
-  const geometry::Footprint collision_box = sim::JackalCollisionBox();
+  const sim::RobotOutline collision_box = sim::JackalOutline(sim::OutlineKind::kJackal);
   geometry::Footprint inner = config.footprint, outer = config.footprint;
   inner.length -= 0.002;  // rounding
   inner.width -= 0.002;
@@ -436,7 +436,7 @@ TEST(DwaPlannerTest, DoesNotPlanItsStopIntoTheShadowOfAnObstacle) {
                                                          out->cmd.w / (2.0 * lim.angular_accel));
   for (int k = 1; 0.01 * k <= t_stop; ++k) {
     const Pose2 pose = robot::Integrate(Pose2{}, out->cmd, 0.01 * k);
-    ASSERT_FALSE(sim::Collides(sim::JackalCollisionBox(), pose, obstacles))
+    ASSERT_FALSE(sim::Collides(sim::JackalOutline(sim::OutlineKind::kJackal), pose, obstacles))
         << "t " << 0.01 * k << " cmd " << out->cmd.v << ", " << out->cmd.w;
   }
 }

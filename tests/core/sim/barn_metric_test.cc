@@ -23,7 +23,7 @@ TEST(BarnMetricTest, ScoreFollowsTheChallengeFormula) {
 }
 
 TEST(BarnMetricTest, CollisionIsFootprintContact) {
-  const geometry::Footprint box = JackalCollisionBox();  // +-0.21 x +-0.155
+  const geometry::Footprint box{0.42, 0.31, 0.0, 0.0};  // the chassis: +-0.21 x +-0.155
   const std::vector<geometry::Circle> one{{{0.3, 0.0}, 0.075}};
   EXPECT_FALSE(Collides(box, {0.0, 0.0, 0.0}, one));       // 0.015 m clear ahead
   EXPECT_TRUE(Collides(box, {0.02, 0.0, 0.0}, one));       // 0.005 m overlap
@@ -39,9 +39,9 @@ TEST(BarnMetricTest, EveryWorldStartsFreeAndItsGoalIsOpen) {
     std::snprintf(name, sizeof(name), "/worlds/world_%03d.txt", index);
     absl::StatusOr<BarnWorld> w = LoadBarnWorld(kBarn + name, kBarn + "/containment_walls.txt");
     ASSERT_TRUE(w.ok()) << w.status();
-    EXPECT_FALSE(Collides(JackalCollisionBox(), w->start, w->obstacles)) << index;
-    EXPECT_FALSE(Collides(JackalCollisionBox(), {w->goal.x, w->goal.y, 1.57}, w->obstacles))
-        << index;
+    const RobotOutline jackal = JackalOutline(OutlineKind::kJackal);
+    EXPECT_FALSE(Collides(jackal, w->start, w->obstacles)) << index;
+    EXPECT_FALSE(Collides(jackal, {w->goal.x, w->goal.y, 1.57}, w->obstacles)) << index;
   }
 }
 

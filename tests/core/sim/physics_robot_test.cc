@@ -88,9 +88,10 @@ TEST(PhysicsRobotTest, ADriveIntoACylinderTouchesWhereTheChassisMeetsIt) {
   ASSERT_EQ(c.part, "chassis");
   EXPECT_EQ(c.obstacle, 0);
   EXPECT_NEAR(c.pose.x, 0.715, 0.01);
-  // The kinematic box agrees at the same place.
-  EXPECT_TRUE(Collides(JackalCollisionBox(), {c.pose.x + 0.01, c.pose.y, c.pose.yaw}, obstacles));
-  EXPECT_FALSE(Collides(JackalCollisionBox(), {c.pose.x - 0.01, c.pose.y, c.pose.yaw}, obstacles));
+  // The kinematic outline agrees at the same place, and names the same part.
+  const RobotOutline jackal = JackalOutline(OutlineKind::kJackal);
+  EXPECT_EQ(FirstContactPart(jackal, {c.pose.x + 0.01, c.pose.y, c.pose.yaw}, obstacles), 0);
+  EXPECT_FALSE(Collides(jackal, {c.pose.x - 0.01, c.pose.y, c.pose.yaw}, obstacles));
 }
 
 // A cylinder beside the path that only the front-left wheel reaches: its edge is 0.198 m to
@@ -102,15 +103,23 @@ TEST(PhysicsRobotTest, AWheelOnlyGrazeIsAContactThatTheChassisBoxMisses) {
   const std::vector<geometry::Circle> obstacles = {{{1.0, 0.2728}, 0.075}};
   std::unique_ptr<PhysicsRobot> robot = Make(obstacles);
   ASSERT_NE(robot, nullptr);
+  const RobotOutline chassis = JackalOutline(OutlineKind::kChassis);
+  const RobotOutline jackal = JackalOutline(OutlineKind::kJackal);
   bool box_touched = false;
   for (int k = 0; k < 80 && robot->contact().part.empty(); ++k) {
     robot->Step({0.5, 0.0}, kPeriod);
-    box_touched = box_touched || Collides(JackalCollisionBox(), robot->pose(), obstacles);
+    box_touched = box_touched || Collides(chassis, robot->pose(), obstacles);
   }
   const PhysicsContact& c = robot->contact();
   ASSERT_EQ(c.part, "wheel_fl");
   EXPECT_NEAR(c.pose.x, 0.7336, 0.01);
   EXPECT_FALSE(box_touched);
+  // The kinematic whole-Jackal outline sees the same wheel touch it, within a centimetre (its
+  // wheel is the cylinder's plan rectangle, whose front corner reaches 4 mm further).
+  const int part = FirstContactPart(jackal, {c.pose.x + 0.01, c.pose.y, c.pose.yaw}, obstacles);
+  ASSERT_GE(part, 0);
+  EXPECT_EQ(jackal.parts[part].name, "wheel_fl");
+  EXPECT_FALSE(Collides(jackal, {c.pose.x - 0.01, c.pose.y, c.pose.yaw}, obstacles));
 }
 
 TEST(PhysicsRobotTest, TheSameCommandsGiveTheSameRunBitForBit) {

@@ -1,0 +1,70 @@
+// The kinematic collision outline against MuJoCo's contacts: physics runs on BARN worlds, each
+// replayed by eval::ReplayTrajectory with the whole-Jackal outline (chassis and wheels), must
+// reach the same verdict at the same place. A blind controller (straight for the goal, turning
+// towards it, never looking) makes most runs end in a contact, so the comparison has many
+// collisions to judge, on wheels and on the chassis.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "absl/strings/str_format.h"
+#include "core/eval/trajectory_replay.h"
+#include "core/sim/barn_world.h"
+#include "core/sim/episode.h"
+#include "core/sim/jackal_model.h"
+#include "core/sim/physics_model.h"
+#include "core/sim/robot_outline.h"
+#include "tests/support/shared_dir.h"
+
+namespace mirage::sim {
+namespace {
+
+robot::Twist Blind(const Observation& obs) {
+  const geometry::Vec2 to_goal = obs.goal - obs.pose.Position();
+  const double heading = std::atan2(to_goal.y, to_goal.x);
+  const double error = std::remainder(heading - obs.pose.yaw, 2.0 * M_PI);
+  return {0.8, std::clamp(2.0 * error, -1.5, 1.5)};
+}
+
+TEST(PhysicsReplayTest, TheKinematicOutlineAgreesWithMujocosContacts) {
+  const std::string barn = testing::BarnDir();
+  EpisodeConfig config;
+  config.robot_model = PhysicsModelFactory(JackalConfig{});
+  eval::ReplayConfig replay;  // the whole-Jackal outline
+  ASSERT_EQ(replay.collision_outline.parts.size(), 5u);
+  int collisions = 0, agreed = 0;
+  for (int index = 0; index < 200; index += 20) {
+    absl::StatusOr<BarnWorld> world =
+        LoadBarnWorld(absl::StrFormat("%s/worlds/world_%03d.txt", barn, index),
+                      barn + "/containment_walls.txt");
+    ASSERT_TRUE(world.ok()) << world.status();
+    const EpisodeResult run = RunEpisode(*world, config, Blind);
+    const eval::ReplayResult r = ReplayTrajectory(*world, run.trajectory, replay);
+    SCOPED_TRACE(absl::StrFormat("world %d: physics %s at %.3f s", index,
+                                 run.collision ? "collision" : run.success ? "success" : "timeout",
+                                 run.time));
+    if (run.collision) {
+      ++collisions;
+      // MuJoCo's first contact ends the trajectory; the plan-view outline holds every body's
+      // plan projection, so it touches no later, and (its wheels are rectangles where the
+      // tyres are round: 4 mm further at a corner; the chassis rocks a few millimetres on its
+      // tyres) no more than 0.1 s of travel earlier (8 cm at 0.8 m/s).
+      ASSERT_TRUE(r.collision) << "the replay finds no contact where MuJoCo found one";
+      const double ahead = run.trajectory.back().t - run.trajectory[r.end_row].t;
+      EXPECT_LE(ahead, 0.1);
+      if (ahead <= 0.02) ++agreed;
+    } else {
+      EXPECT_FALSE(r.collision) << "the replay finds a contact MuJoCo did not, at row "
+                                << r.end_row;
+      EXPECT_EQ(r.success, run.success);
+    }
+  }
+  EXPECT_GE(collisions, 5) << "the blind controller should collide in most worlds";
+  // All contacts but at most one are found within 20 ms (four 5 ms sub-steps) of MuJoCo's.
+  EXPECT_GE(agreed, collisions - 1) << agreed << " of " << collisions << " within 20 ms";
+}
+
+}  // namespace
+}  // namespace mirage::sim
