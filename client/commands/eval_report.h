@@ -29,8 +29,8 @@ struct EvalOptions {
   bool no_global_path = false;
   double max_speed = 0.0;
   proto_convert::SimModelOptions sim_model;  // --sim, --outline, --physics-config
-  bool pictures = false;          // always draw pictures
-  bool no_pictures = false;       // never (neither: when at most kAutoPictureWorlds worlds)
+  bool pictures = false;                     // always draw pictures
+  bool no_pictures = false;  // never (neither: when at most kAutoPictureWorlds worlds)
   bool quiet = false;
 };
 

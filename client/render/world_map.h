@@ -6,9 +6,9 @@
 
 #include "absl/status/status.h"
 #include "client/render/style.h"
-#include "core/sim/robot_outline.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/episode.h"
+#include "core/sim/robot_outline.h"
 
 namespace mirage::render {
 

@@ -51,7 +51,7 @@ void VisitJackal(S& x, S& y, V& v) {
   MIRAGE_FIELD(obstacle_height);
 }
 #undef MIRAGE_FIELD
-static_assert(sizeof(JackalConfig) == 264, "JackalConfig changed: update the physics schema");
+static_assert(sizeof(JackalConfig) == 248, "JackalConfig changed: update the physics schema");
 
 void ExpectEqual(const JackalConfig& a, const JackalConfig& b) {
   testing::Compare compare;

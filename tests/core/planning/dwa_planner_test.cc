@@ -421,23 +421,31 @@ TEST(DwaPlannerTest, NeverPicksACollidingCommandInRandomScenes) {
 TEST(DwaPlannerTest, DoesNotPlanItsStopIntoTheShadowOfAnObstacle) {
   // Circling left at nearly 2 m/s; a cylinder ahead-left hides another one just behind it. The
   // tightest left turn is clear of every return, but its stopping path runs into the shadow
-  // and onto the hidden cylinder (t = 0.51 s).
+  // and onto the hidden cylinder; braking along the current arc clears it by 2 cm with the
+  // whole Jackal (chassis and wheels).
   const DwaConfig config;
   const DwaPlanner planner(config, Lidar());
-  const std::vector<Circle> obstacles = {{{0.402, 0.517}, 0.075}, {{0.644, 0.791}, 0.075}};
+  const std::vector<Circle> obstacles = {{{0.402, 0.517}, 0.075}, {{0.7406, 0.9097}, 0.075}};
   const Scan scan = ScanOf(obstacles);
   for (const Vec2& p : ScanPoints(scan)) {
     ASSERT_GT((p - obstacles[1].centre).Norm(), 0.076);  // hidden indeed
   }
   absl::StatusOr<PlanOutput> out = planner.Plan(Input(scan, {1.059, 2.807}, {1.927, 2.266}));
   ASSERT_TRUE(out.ok()) << out.status();
+  // The command for one control period, then braking along its arc (v and w falling together,
+  // within both limits): the path the robot takes when it stops, which must clear the hidden
+  // cylinder with the whole Jackal's outline.
   const robot::Limits& lim = config.limits;
-  const double t_stop = config.control_period + std::max(out->cmd.v / (2.0 * lim.linear_accel),
-                                                         out->cmd.w / (2.0 * lim.angular_accel));
-  for (int k = 1; 0.01 * k <= t_stop; ++k) {
-    const Pose2 pose = robot::Integrate(Pose2{}, out->cmd, 0.01 * k);
+  const double dt = 0.001;
+  const double t_brake =
+      std::max(out->cmd.v / lim.linear_accel, std::abs(out->cmd.w) / lim.angular_accel);
+  Pose2 pose;
+  for (int k = 1; k * dt <= config.control_period + t_brake; ++k) {
+    const double t = k * dt - config.control_period;
+    const double scale = t <= 0.0 ? 1.0 : std::max(0.0, 1.0 - t / t_brake);
+    pose = robot::Integrate(pose, {out->cmd.v * scale, out->cmd.w * scale}, dt);
     ASSERT_FALSE(sim::Collides(sim::JackalOutline(sim::OutlineKind::kJackal), pose, obstacles))
-        << "t " << 0.01 * k << " cmd " << out->cmd.v << ", " << out->cmd.w;
+        << "t " << k * dt << " cmd " << out->cmd.v << ", " << out->cmd.w;
   }
 }
 

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "absl/strings/str_format.h"
 #include "core/eval/trajectory_replay.h"
@@ -35,15 +37,25 @@ TEST(PhysicsReplayTest, TheKinematicOutlineAgreesWithMujocosContacts) {
   eval::ReplayConfig replay;  // the whole-Jackal outline
   ASSERT_EQ(replay.collision_outline.parts.size(), 5u);
   int collisions = 0, agreed = 0;
-  for (int index = 0; index < 200; index += 20) {
-    absl::StatusOr<BarnWorld> world =
-        LoadBarnWorld(absl::StrFormat("%s/worlds/world_%03d.txt", barn, index),
-                      barn + "/containment_walls.txt");
+  // Every 20th of the 200 worlds (their indices run 0-299 with gaps): ten worlds, easy to hard.
+  std::vector<int> indices;
+  for (int index = 0; index < 300; ++index) {
+    if (std::filesystem::exists(absl::StrFormat("%s/worlds/world_%03d.txt", barn, index))) {
+      indices.push_back(index);
+    }
+  }
+  ASSERT_EQ(indices.size(), 200u);
+  for (size_t i = 0; i < indices.size(); i += 20) {
+    const int index = indices[i];
+    absl::StatusOr<BarnWorld> world = LoadBarnWorld(
+        absl::StrFormat("%s/worlds/world_%03d.txt", barn, index), barn + "/containment_walls.txt");
     ASSERT_TRUE(world.ok()) << world.status();
     const EpisodeResult run = RunEpisode(*world, config, Blind);
     const eval::ReplayResult r = ReplayTrajectory(*world, run.trajectory, replay);
     SCOPED_TRACE(absl::StrFormat("world %d: physics %s at %.3f s", index,
-                                 run.collision ? "collision" : run.success ? "success" : "timeout",
+                                 run.collision ? "collision"
+                                 : run.success ? "success"
+                                               : "timeout",
                                  run.time));
     if (run.collision) {
       ++collisions;

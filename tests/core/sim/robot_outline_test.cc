@@ -66,9 +66,12 @@ TEST(RobotOutlineTest, PartsTurnWithTheRobot) {
   const geometry::OrientedBox box = jackal.parts[1].At({1.0, 1.0, M_PI / 2});
   EXPECT_NEAR(box.centre.x, 1.0 - 0.187795, 1e-12);
   EXPECT_NEAR(box.centre.y, 1.0 + 0.131, 1e-12);
-  const std::vector<geometry::Circle> post = {{{1.0 - 0.187795 - 0.02 - 0.03, 1.131}, 0.03}};
+  const std::vector<geometry::Circle> post = {
+      {{1.0 - 0.187795 - 0.02 - 0.029, 1.131}, 0.03}};  // 1 mm in
   EXPECT_EQ(FirstContactPart(jackal, {1.0, 1.0, M_PI / 2}, post), 1);
-  EXPECT_EQ(FirstContactPart(jackal, {1.0, 1.0, -M_PI / 2}, post), -1);
+  // Turned right instead, the rear right wheel stands there.
+  EXPECT_EQ(FirstContactPart(jackal, {1.0, 1.0, -M_PI / 2}, post), 4);
+  EXPECT_EQ(jackal.parts[4].name, "wheel_rr");
 }
 
 // Property: the outline collides exactly when some part's box is within the disc, and the
