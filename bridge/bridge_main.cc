@@ -126,6 +126,8 @@ int RunSim(const bridge::BridgeSettings& s, const Flags& flags, bridge::PlannerL
               static_cast<long long>(stats.cycles), static_cast<long long>(stats.driving),
               static_cast<long long>(stats.stopped), static_cast<long long>(stats.stop_events),
               stats.first_stop_reason.empty() ? "" : "; first: ", stats.first_stop_reason.c_str());
+  std::printf("  simulated robot: %s\n",
+              mirage::proto_convert::DescribeSimModel(s.sim.model).c_str());
   std::printf("  requests: p50 %.2f ms, p99 %.2f ms round trip\n", loop.RequestMsPercentile(50),
               loop.RequestMsPercentile(99));
   if (!flags.trajectory_out.empty()) {

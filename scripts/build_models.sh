@@ -10,10 +10,15 @@ OUT="${2:-models}"
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 
-scripts/install_deps.sh
-cmake --preset release >/dev/null
-cmake --build --preset release --target mirage
-MIRAGE="$PWD/build/release/client/mirage"
+# MIRAGE_BIN=path/to/mirage uses a binary already built (a ci or release build) instead.
+if [ -n "${MIRAGE_BIN:-}" ]; then
+  MIRAGE="$(realpath "$MIRAGE_BIN")"
+else
+  scripts/install_deps.sh
+  cmake --preset release >/dev/null
+  cmake --build --preset release --target mirage
+  MIRAGE="$PWD/build/release/client/mirage"
+fi
 mkdir -p "$OUT"
 
 total_start=$(date +%s)

@@ -205,6 +205,9 @@ if(TARGET mirage::bridge_ros)
                                             MIRAGE_ROS_SIM_BINARY="$<TARGET_FILE:mirage-ros-sim>")
     mirage_set_warnings(${t})
   endforeach()
+  if(MIRAGE_WITH_PHYSICS)
+    target_compile_definitions(ros_sim_test PRIVATE MIRAGE_WITH_PHYSICS=1)
+  endif()
   add_dependencies(ros_sim_test mirage-ros-sim)
   add_test(NAME ros_robot
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros_robot_test.sh

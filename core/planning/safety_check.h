@@ -23,7 +23,9 @@ struct SafetyConfig {
   double step_s = 0.05;                                  // 0.5 s look-ahead
   double v_noise = 0.05;                                 // m/s, standard deviation
   double w_noise = 0.1;                                  // rad/s
-  geometry::Footprint footprint{0.42, 0.33, 0.02, 0.0};  // checked outline (authors: 0.42 x 0.33)
+  // The checked outline: the Jackal in plan view, chassis and wheels (0.458 x 0.416 m; the
+  // authors checked the chassis, 0.42 x 0.33), plus 2 cm.
+  geometry::Footprint footprint{0.458, 0.416, 0.02, 0.0};
   int points_per_side = 10;
   double max_collision_probability = 0.1;  // a command above this is slowed down
   double slow_factor = 0.8;                // each slow-down step multiplies v by this

@@ -39,6 +39,25 @@ head -c 8 "$WORK/w1.png" | od -An -tx1 | grep "89 50 4e 47 0d 0a 1a 0a" >/dev/nu
   --log-level warn > "$WORK/w50.txt" || fail "world 50 (exit $?): $(cat "$WORK/w50.txt")"
 grep -q "world_050.txt: reached the goal" "$WORK/w50.txt" || fail "stream: $(cat "$WORK/w50.txt")"
 
+# The simulated robot by flag: the MuJoCo Jackal (--sim physics) reaches the goal of world 1
+# with LfH; its outcome names the model. Bad choices are refused before the run: the chassis
+# outline with the physics model (its bodies are the whole robot), a physics config with a
+# bad value (the file and the field named).
+"$BRIDGE" --world 1 --policy lfh-1.0 --sim physics --server "127.0.0.1:$PORT" --log-level warn \
+  > "$WORK/p1.txt" || fail "physics world 1 (exit $?): $(cat "$WORK/p1.txt")"
+grep -q "world_001.txt: reached the goal in" "$WORK/p1.txt" || fail "physics: $(cat "$WORK/p1.txt")"
+grep -q "simulated robot: physics (jackal outline)" "$WORK/p1.txt" ||
+  fail "physics not named: $(cat "$WORK/p1.txt")"
+grep -q "simulated robot: kinematic (jackal outline)" "$WORK/w1.txt" ||
+  fail "kinematic not named: $(cat "$WORK/w1.txt")"
+if "$BRIDGE" --world 1 --sim physics --outline chassis --server "127.0.0.1:$PORT" \
+  2> "$WORK/pc.err" > /dev/null; then fail "physics with the chassis outline accepted"; fi
+grep -q "chassis" "$WORK/pc.err" || fail "physics + chassis: $(cat "$WORK/pc.err")"
+printf 'timestep: -1\n' > "$WORK/physics.textproto"
+if "$BRIDGE" --world 1 --sim physics --physics-config "$WORK/physics.textproto" \
+  --server "127.0.0.1:$PORT" 2> "$WORK/pp.err" > /dev/null; then fail "bad physics config accepted"; fi
+grep -q "physics.textproto.*timestep" "$WORK/pp.err" || fail "bad physics config: $(cat "$WORK/pp.err")"
+
 # Bad input: an unknown key, a world that does not exist, an unknown policy (every cycle
 # refused by the server: the robot never moves and the run times out, exit 3).
 printf 'rate_hz: 20\nspeed: 3\n' > "$WORK/bad.textproto"

@@ -191,5 +191,35 @@ TEST(RosSimTest, StopsWithoutCommandsAndReportsACollision) {
   EXPECT_NE(sim.Output().find("world 1: collided in"), std::string::npos) << sim.Output();
 }
 
+#ifdef MIRAGE_WITH_PHYSICS
+// The same run on the MuJoCo Jackal (--sim physics): the start line names the model, the
+// odometry comes from its wheel encoders and gyro (so it moves, ramped by the acceleration
+// limit, and stays near the true line), and driving straight on reaches the goal.
+TEST(RosSimTest, ThePhysicsRobotIsDrivenThroughRosToo) {
+  testing::ScopedTestDir dir;
+  SimProcess sim;
+  sim.Start("simp5",
+            {"--world", WorldFile(5), "--walls", testing::BarnDir() + "/containment_walls.txt",
+             "--sim", "physics"},
+            dir.path() + "/sim.out");
+  absl::StatusOr<std::unique_ptr<RosRobot>> robot = RosRobot::Create(Topics("/simp5"), kNode);
+  ASSERT_TRUE(robot.ok()) << robot.status();
+  RosRobot* r = robot->get();
+  ExpectSimAtStart(r, /*goal=*/false);
+  if (HasFatalFailure()) return;
+  EXPECT_NE(sim.Output().find("physics (jackal outline) sim"), std::string::npos) << sim.Output();
+  Drive(r, &sim, {1.0, 0.0}, 0.3);
+  // 0.3 s at 2 m/s^2 at most: no faster than 0.6 m/s (and 5 cm/s of tyre compliance).
+  EXPECT_GT(r->LatestOdometry()->velocity.v, 0.1);
+  EXPECT_LT(r->LatestOdometry()->velocity.v, 0.65);
+  Drive(r, &sim, {1.0, 0.0}, 30.0);
+  ASSERT_TRUE(WaitFor([&] { return sim.Poll().has_value(); }, 2.0)) << sim.Output();
+  EXPECT_EQ(*sim.Poll(), 0) << sim.Output();
+  EXPECT_NE(sim.Output().find("world 5: reached the goal in"), std::string::npos) << sim.Output();
+  EXPECT_GT(r->LatestOdometry()->pose.y, 11.5);
+  EXPECT_NEAR(r->LatestOdometry()->pose.x, -2.25, 0.1);
+}
+#endif  // MIRAGE_WITH_PHYSICS
+
 }  // namespace
 }  // namespace mirage::bridge

@@ -55,15 +55,20 @@ echo "ok: eval dwa on worlds 1,2"
 [ ! -e "$WORK/q/dwa/pictures" ] || fail "--no-pictures drew pictures"
 echo "ok: --quiet and --no-pictures"
 
-# The physics simulator (--sim physics, the MuJoCo Jackal): DWA and hlsd-1.0 on two worlds each,
-# the same trajectory bytes with one thread and with two, and summary.json saying which sim.
+# The physics simulator (--sim physics, the MuJoCo Jackal): every shipped planner and DWA on two
+# worlds each, the same trajectory bytes with one thread and with two, summary.json saying
+# which sim, and the learned planners reaching both goals.
+M="$HERE/../../models"
 for threads in 1 2; do
-  "$MIRAGE" eval --policy dwa --policy "$HERE/../../models/hlsd-1.0.model" --sim physics \
-    --worlds "$WORLDS" --world-list 1,2 --threads "$threads" --out "$WORK/phys$threads" --quiet \
-    --no-pictures >"$WORK/phys$threads.txt"
+  "$MIRAGE" eval --policy dwa "$M/lfh-0.4.model" "$M/lfh-1.0.model" "$M/hlsd-0.4.model" \
+    "$M/hlsd-1.0.model" --sim physics --worlds "$WORLDS" --world-list 1,2 --threads "$threads" \
+    --out "$WORK/phys$threads" --quiet --no-pictures >"$WORK/phys$threads.txt"
 done
 cat "$WORK/phys2.txt"
-for p in dwa hlsd-1.0; do
+for p in lfh-0.4 lfh-1.0 hlsd-0.4 hlsd-1.0; do
+  grep -q "^$p  *2  *1.000 " "$WORK/phys1.txt" || fail "physics $p: not 2 of 2: $(cat "$WORK/phys1.txt")"
+done
+for p in dwa lfh-0.4 lfh-1.0 hlsd-0.4 hlsd-1.0; do
   [ "$(tail -n +2 "$WORK/phys1/$p/runs.csv" | wc -l)" -eq 2 ] || fail "physics $p: not 2 runs"
   for w in 001 002; do
     cmp -s "$WORK/phys1/$p/trajectories/world_${w}_seed_1.csv" \
@@ -81,6 +86,31 @@ cmp -s "$WORK/phys1/dwa/trajectories/world_001_seed_1.csv" "$D/trajectories/worl
 echo "ok: --sim physics, the same bytes whatever the thread count"
 expect_fail "unknown sim" "--sim" \
   "$MIRAGE" eval --policy dwa --worlds "$WORLDS" --world-list 1 --sim gazebo --out "$WORK/never"
+
+# The collision outline (--outline): it only judges contact, so a bigger outline's run is the
+# same drive cut off no later: fenders' trajectory a prefix of jackal's, jackal's of chassis'.
+for o in chassis jackal fenders; do
+  "$MIRAGE" eval --policy dwa --worlds "$WORLDS" --world-list 1,2 --outline "$o" --quiet \
+    --no-pictures --out "$WORK/outline_$o" >/dev/null
+  /usr/bin/python3 -c '
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["sim"] == "kinematic" and s["outline"] == sys.argv[2], s
+' "$WORK/outline_$o/dwa/summary.json" "$o" || fail "outline $o summary.json"
+done
+for w in 001 002; do
+  for pair in "fenders jackal" "jackal chassis"; do
+    set -- $pair
+    small="$WORK/outline_$2/dwa/trajectories/world_${w}_seed_1.csv"
+    big="$WORK/outline_$1/dwa/trajectories/world_${w}_seed_1.csv"
+    [ "$(head -c "$(stat -c %s "$big")" "$small")" = "$(cat "$big")" ] ||
+      fail "world $w: the $1 run is not a prefix of the $2 run"
+  done
+done
+echo "ok: --outline chassis|jackal|fenders"
+expect_fail "chassis outline in physics" "chassis" \
+  "$MIRAGE" eval --policy dwa --worlds "$WORLDS" --world-list 1 --sim physics --outline chassis \
+  --out "$WORK/never"
 
 expect_fail "held-back world" "world 3 is not in" \
   "$MIRAGE" eval --policy dwa --worlds "$WORLDS" --world-list 3 --out "$WORK/never"

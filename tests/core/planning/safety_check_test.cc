@@ -76,7 +76,7 @@ TEST(SafetyCheckTest, MakeSafeSlowsDownUntilTheCheckPasses) {
 }
 
 // The recovery tests' setting: short recovery phases, a noise-free 1 s look-ahead, and a wall
-// 0.33 m ahead (WallAhead(0.33)): the footprint's corners turn on a 0.295 m circle, so turning
+// 0.36 m ahead (WallAhead(0.36)): the footprint's corners turn on a 0.338 m circle, so turning
 // is safe, but even a crawl at min_speed for the look-ahead reaches it.
 RecoveryConfig ShortRecovery() {
   RecoveryConfig rc;
@@ -97,7 +97,7 @@ SafetyConfig NoiseFreeCheck() {
 
 TEST(GuardTest, RecoveryTurnsThenBacksUpThenTriesAgain) {
   const RecoveryConfig rc = ShortRecovery();
-  const Scan wall = WallAhead(0.33);
+  const Scan wall = WallAhead(0.36);
   const SafetyCheck check(NoiseFreeCheck(), wall);
   PlannerState st;
   std::vector<Mode> modes;
@@ -126,7 +126,7 @@ TEST(GuardTest, RecoveryTurnsThenBacksUpThenTriesAgain) {
 // longer than the configuration gives it (issue 14's audit: it backed up for half an hour).
 TEST(GuardTest, AForgedPhaseLengthIsCappedByTheConfiguration) {
   const RecoveryConfig rc = ShortRecovery();
-  const Scan wall = WallAhead(0.33);  // turning is safe, going ahead is not, backing up is
+  const Scan wall = WallAhead(0.36);  // turning is safe, going ahead is not, backing up is
   const SafetyCheck check(NoiseFreeCheck(), wall);
   PlannerState st;
   st.recovery = PlannerState::Recovery::kBackUp;
