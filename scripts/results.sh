@@ -4,8 +4,8 @@
 # Jackal's outline (chassis and wheels) counted, and the MuJoCo Jackal - plus HLSD with its
 # safety layer (kinematic). Writes results/{kinematic,physics}/<policy>/{runs.csv,summary.json,
 # trajectories/} and results/tables.md (the tables RESULTS.md quotes, the sim-to-sim gap among
-# them), plus trajectory pictures of a few worlds in results/pictures/<policy>/. About 17
-# minutes on 2 cores.
+# them), plus trajectory pictures of a few worlds in results/pictures{,-physics}/<policy>/.
+# About 19 minutes on 2 cores.
 # Usage: scripts/results.sh [seeds, default 3] [output dir, default results]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,9 +30,11 @@ for sim in kinematic physics; do
 done
 "$MIRAGE" eval --seeds "$SEEDS" --no-pictures --sim kinematic -o "$OUT/kinematic" --safety \
   -p models/hlsd-0.4.model models/hlsd-1.0.model
-# Pictures: an easy, a middling and a hard world (by index), every seed, kinematic.
+# Pictures: an easy, a middling and a hard world (by index), every seed, in both simulators.
 "$MIRAGE" eval --seeds "$SEEDS" --pictures --world-list 4,151,298 -o "$OUT/pictures" -q \
   -p "${PLANNERS[@]}"
+"$MIRAGE" eval --seeds "$SEEDS" --pictures --world-list 4,151,298 -o "$OUT/pictures-physics" -q \
+  --sim physics -p "${PLANNERS[@]}"
 echo "evaluation took $(( $(date +%s) - start )) s"
 
 python3 - "$OUT" <<'PY'

@@ -172,7 +172,7 @@ std::vector<LegendEntry> Legend(const std::vector<WorldMapRun>& runs) {
   };
   std::vector<LegendEntry> entries = {
       entry(LegendEntry::Swatch::kDot, kCylinderColour, "cylinder (r 0.075 m)"),
-      entry(LegendEntry::Swatch::kArrow, kInkColour, "start (collision box)"),
+      entry(LegendEntry::Swatch::kArrow, kInkColour, "start (collision outline)"),
       entry(LegendEntry::Swatch::kDashedLine, kGoalColour, "goal tolerance"),
       entry(LegendEntry::Swatch::kLine, kSuccessColour, absl::StrCat("success (", success, ")")),
       entry(LegendEntry::Swatch::kLine, kCollisionColour,

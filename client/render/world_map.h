@@ -24,7 +24,7 @@ struct WorldMapRun {
 };
 
 // Picture settings: the image width in pixels (SVG: points; the height follows the world's
-// shape), a title above the map when not empty, and the collision box drawn at the start and
+// shape), a title above the map when not empty, and the collision outline drawn at the start and
 // where a run collided.
 struct WorldMapOptions {
   int width_px = 1400;
@@ -34,7 +34,7 @@ struct WorldMapOptions {
 
 // Draws a BARN world to 'path' (PNG for ".png", SVG for ".svg") in the world frame, turned so
 // that the robot drives left to right: +y (metres) along the page, +x down it. Shows the
-// cylinders, the start pose (collision box and heading), the goal with its tolerance circle,
+// cylinders, the start pose (collision outline and heading), the goal with its tolerance circle,
 // and each run's trajectory coloured by outcome (success, collision, timeout) ending in a
 // marker (the box where it collided), with a legend, metre ticks and one caption line per run
 // with its outcome, BARN time and score. Written atomically. InvalidArgument for an unknown
