@@ -3,7 +3,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/sim/robot_outline.h"
 #include "proto/convert/physics_config.h"
-#if MIRAGE_WITH_PHYSICS
+#ifdef MIRAGE_WITH_PHYSICS
 #include "core/sim/physics_model.h"
 #endif
 
@@ -36,7 +36,7 @@ absl::Status ApplySimModel(const SimModelOptions& options, sim::EpisodeConfig* e
         "the chassis-only outline is the kinematic model's comparison: the physics model "
         "collides every body of the robot (chassis and wheels; fenders as an option)");
   }
-#if MIRAGE_WITH_PHYSICS
+#ifdef MIRAGE_WITH_PHYSICS
   episode->robot_model = sim::PhysicsModelFactory(*jackal);
   episode->collision_outline = sim::JackalOutline(*kind, *jackal);  // pictures and replays
   return absl::OkStatus();
