@@ -14,8 +14,8 @@ mirage_benchmark(planning_bench planning_bench.cc DEPS mirage::planning mirage::
 if(MIRAGE_WITH_PHYSICS)
   mirage_benchmark(physics_bench physics_bench.cc DEPS mirage::physics)
 endif()
-target_compile_definitions(planning_bench PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Metrics: counter increments, histogram observations, a scrape's rendering and the gRPC
 # interceptor's overhead per RPC (server/metrics/).
 mirage_benchmark(metrics_bench metrics_bench.cc DEPS mirage::server_metrics_grpc)
+target_compile_definitions(planning_bench PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

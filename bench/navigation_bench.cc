@@ -1,6 +1,6 @@
 // The robot-side navigation per control cycle: scan integration, global planning on the full
 // 400 x 400 window, and the whole Navigator::Update, in BARN worlds with the simulated UST-10LX.
-// The BARN data come from $MIRAGE_SHARED_DIR/barn, else ../shared/barn beside the source tree.
+// The BARN data come from sim::DefaultBarnDir() (data/barn, or $MIRAGE_BARN_DIR).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -13,6 +13,7 @@
 #include "core/navigation/grid_planner.h"
 #include "core/navigation/navigator.h"
 #include "core/navigation/occupancy_grid.h"
+#include "core/sim/barn_paths.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/lidar_simulator.h"
 
@@ -23,20 +24,9 @@ using geometry::LidarSpec;
 using geometry::Pose2;
 using geometry::Vec2;
 
-std::string BarnDir() {
-  if (const char* env = std::getenv("MIRAGE_SHARED_DIR"); env != nullptr && *env != '\0') {
-    return std::string(env) + "/barn";
-  }
-  std::string here = __FILE__;  // <source>/bench/navigation_bench.cc
-  here = here.substr(0, here.rfind('/'));
-  return here.substr(0, here.rfind('/')) + "/../shared/barn";
-}
-
 sim::BarnWorld LoadWorld(int index) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "/worlds/world_%03d.txt", index);
-  absl::StatusOr<sim::BarnWorld> world =
-      sim::LoadBarnWorld(BarnDir() + name, BarnDir() + "/containment_walls.txt");
+  const std::string file = sim::BarnWorldFile(sim::DefaultBarnDir(), index);
+  absl::StatusOr<sim::BarnWorld> world = sim::LoadBarnWorld(file, sim::WallsBeside(file));
   if (!world.ok()) {
     std::fprintf(stderr, "%s\n", std::string(world.status().message()).c_str());
     std::exit(1);

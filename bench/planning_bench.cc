@@ -14,6 +14,7 @@
 
 #include "core/common/rng.h"
 #include "core/planning/planner_factory.h"
+#include "core/sim/barn_paths.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/lidar_simulator.h"
 #include "proto/convert/model_file.h"
@@ -21,20 +22,12 @@
 namespace mirage::bench {
 namespace {
 
-std::string SharedDir() {
-  if (const char* env = std::getenv("MIRAGE_SHARED_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return std::string(MIRAGE_SOURCE_DIR) + "/../shared";
-}
-
 // Inputs along the reference path of a BARN world: robot on the path, facing along it.
 const std::vector<planning::PlanInput>& Inputs() {
   static const std::vector<planning::PlanInput> inputs = [] {
     std::vector<planning::PlanInput> out;
-    const std::string barn = SharedDir() + "/barn";
-    absl::StatusOr<sim::BarnWorld> world =
-        sim::LoadBarnWorld(barn + "/worlds/world_151.txt", barn + "/containment_walls.txt");
+    const std::string file = sim::BarnWorldFile(sim::DefaultBarnDir(), 151);
+    absl::StatusOr<sim::BarnWorld> world = sim::LoadBarnWorld(file, sim::WallsBeside(file));
     if (!world.ok()) {
       std::fprintf(stderr, "%s\n", std::string(world.status().message()).c_str());
       std::exit(1);

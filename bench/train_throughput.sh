@@ -5,7 +5,7 @@
 # 32, >= 1.5 at batch 256). Exits 0 when goals are missed: it is a measurement.
 #
 # PyTorch is Debian's python3-torch run by /usr/bin/python3 with the OpenMP build of OpenBLAS,
-# the fastest PyTorch on this machine (../shared/ANCHORS.md). OpenBLAS is selected for the
+# the fastest PyTorch on this machine (BENCHMARKS.md, "Anchors"). OpenBLAS is selected for the
 # benchmark process alone with LD_LIBRARY_PATH; installing libopenblas0-openmp switches the
 # system-wide libblas.so.3 / liblapack.so.3 alternatives, so this script records them before
 # installing and puts them back afterwards.

@@ -19,7 +19,7 @@ struct BridgeSettings {
   PlannerLinkOptions link;  // servers default to {"127.0.0.1:50051"}
 
   struct Sim {
-    std::string world;  // empty: the shared world_001.txt
+    std::string world;  // a world file or number; empty: world 1 of data/barn
     std::string walls;  // empty: WORLD's folder/../containment_walls.txt
     bool real_time = false;
     uint64_t seed = 1;

@@ -20,6 +20,7 @@
 #include "bridge/sim_robot.h"
 #include "client/render/world_map.h"
 #include "core/common/version.h"
+#include "core/sim/barn_paths.h"
 #include "core/sim/episode.h"
 #include "proto/convert/sim_model_flags.h"
 #include "server/logging.h"
@@ -47,22 +48,6 @@ struct Flags {
   std::string log_level;
 };
 
-// The shared BARN worlds folder: $MIRAGE_SHARED_DIR/barn/worlds, else ../shared/barn/worlds.
-std::string SharedWorlds() {
-  if (const char* env = std::getenv("MIRAGE_SHARED_DIR"); env != nullptr && *env != '\0') {
-    return std::string(env) + "/barn/worlds";
-  }
-  return "../shared/barn/worlds";
-}
-
-// A world given as a number (world_NNN.txt of the shared worlds) or as a path.
-std::string WorldPath(const std::string& world) {
-  if (!world.empty() && world.find_first_not_of("0123456789") == std::string::npos) {
-    return absl::StrFormat("%s/world_%03d.txt", SharedWorlds(), std::stoi(world));
-  }
-  return world.empty() ? SharedWorlds() + "/world_001.txt" : world;
-}
-
 std::atomic<bool> g_stop{false};
 
 // Before the robot is driven: the connections to the servers, so that the first cycle does not
@@ -85,11 +70,13 @@ void WaitForServers(const bridge::PlannerLinkOptions& options, bridge::PlannerLi
 }
 
 int RunSim(const bridge::BridgeSettings& s, const Flags& flags, bridge::PlannerLink* link) {
-  const std::string world = WorldPath(s.sim.world);
-  const std::string walls =
-      s.sim.walls.empty()
-          ? (std::filesystem::path(world).parent_path() / ".." / "containment_walls.txt").string()
-          : s.sim.walls;
+  absl::StatusOr<std::string> resolved = mirage::sim::ResolveBarnWorld(s.sim.world);
+  if (!resolved.ok()) {
+    std::fprintf(stderr, "mirage-bridge: %s\n", std::string(resolved.status().message()).c_str());
+    return 2;
+  }
+  const std::string& world = *resolved;
+  const std::string walls = s.sim.walls.empty() ? mirage::sim::WallsBeside(world) : s.sim.walls;
   bridge::SimRobotOptions options;
   options.episode.seed = s.sim.seed;
   options.episode.control_period = s.loop.period();
@@ -243,8 +230,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--robot", flags.robot, "sim (the built-in simulator) or ros (ROS 1 topics)")
       ->capture_default_str();
-  app.add_option("--world", flags.world,
-                 "Simulator: a BARN world number (the shared worlds) or a world file");
+  app.add_option(
+      "--world", flags.world,
+      "Simulator: a BARN world number (of data/barn, or $MIRAGE_BARN_DIR) or a world file");
   app.add_option("--policy,-p", flags.policy, "Server policy (default lfh-1.0)");
   app.add_option("--server,-s", flags.servers,
                  "host:port of a planning server; several (repeat, or comma-separated) for\n"

@@ -62,13 +62,18 @@ mirage_library(nn
 mirage_library(sim
   SOURCES
     sim/barn_metric.cc
+    sim/barn_paths.cc
     sim/barn_world.cc
     sim/episode.cc
     sim/jackal_model.cc
     sim/lidar_simulator.cc
     sim/robot_model.cc
     sim/robot_outline.cc
-  DEPS mirage::robot)
+  DEPS mirage::robot mirage::common)
+# The BARN data shipped in the repository (data/barn), the default when neither
+# $MIRAGE_BARN_DIR nor the working directory's data/barn says otherwise.
+target_compile_definitions(mirage_sim PRIVATE
+                           MIRAGE_DEFAULT_BARN_DIR="${PROJECT_SOURCE_DIR}/data/barn")
 
 # The physics simulator: a Jackal in MuJoCo (skid-steer, torque limits, friction, contacts),
 # its MJCF generated from config.

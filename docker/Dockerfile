@@ -13,8 +13,8 @@
 #            so its layer is stored once.
 #   server   mirage-server, the mirage CLI (its `health` command is the HEALTHCHECK) and the
 #            shipped models, listening on 0.0.0.0:50051 (gRPC) and 0.0.0.0:9464 (/metrics).
-#   bridge   mirage-bridge and the mirage CLI. The BARN worlds are not in the repository and
-#            not in the image: mount them at /data/barn (docs/containers.md), or build
+#   bridge   mirage-bridge and the mirage CLI. The BARN worlds (the repository's data/barn)
+#            are not in this image: mount them at /data/barn (docs/containers.md), or build
 #            docker/bridge-barn.Dockerfile on top.
 # docs/containers.md explains every choice.
 
@@ -110,9 +110,9 @@ ENTRYPOINT ["mirage-server", "--config", "/etc/mirage/server.textproto"]
 # ---------------------------------------------------------------------------------------------
 FROM runtime AS bridge
 COPY --from=build /out/mirage-bridge /out/mirage /usr/local/bin/
-# The simulated robot reads $MIRAGE_SHARED_DIR/barn/worlds/world_NNN.txt and
-# $MIRAGE_SHARED_DIR/barn/containment_walls.txt: mount the BARN folder at /data/barn (read-only).
-ENV MIRAGE_SHARED_DIR=/data
+# The simulated robot reads $MIRAGE_BARN_DIR/worlds/world_NNN.txt and
+# $MIRAGE_BARN_DIR/containment_walls.txt: mount the BARN folder at /data/barn (read-only).
+ENV MIRAGE_BARN_DIR=/data/barn
 # /out: trajectories and pictures (--trajectory /out/..., --picture /out/...); owned by the
 # non-root user so that a fresh named volume mounted there is writable.
 RUN mkdir -p /data /out && chown mirage:mirage /out

@@ -1,8 +1,7 @@
 # mirage-bridge with the BARN worlds baked in, for places where a volume is awkward (a
-# Kubernetes Job, a demo). The worlds are not in the repository, so the build context is the
-# BARN folder itself, not the repository:
+# Kubernetes Job, a demo). The build context is the repository's BARN folder, data/barn:
 #
-#   docker build -f docker/bridge-barn.Dockerfile -t mirage-bridge-barn ../shared/barn
+#   docker build -f docker/bridge-barn.Dockerfile -t mirage-bridge-barn data/barn
 #
 # (BRIDGE_IMAGE: the mirage-bridge image to start from, built from docker/Dockerfile.)
 ARG BRIDGE_IMAGE=localhost/mirage-bridge:latest

@@ -7,8 +7,8 @@
 #   docker compose -f docker/compose.yaml down -v
 #
 # (podman-compose takes the same commands; tests/containers/containers_test.sh runs them.)
-# The BARN worlds are not in the repository: MIRAGE_BARN_DIR names the folder (default
-# ../shared/barn beside the checkout), mounted read-only at /data/barn in the bridge.
+# The BARN worlds: MIRAGE_BARN_DIR names the folder (default the repository's data/barn),
+# mounted read-only at /data/barn in the bridge.
 # Ports are published on 127.0.0.1 only: gRPC 50051-50053, metrics 9464-9466 (MIRAGE_GRPC_PORT_N
 # and MIRAGE_METRICS_PORT_N change them).
 
@@ -73,7 +73,7 @@ services:
       - --trajectory=/out/bridge.csv
       - --picture=/out/bridge.png
     volumes:
-      - ${MIRAGE_BARN_DIR:-../../shared/barn}:/data/barn:ro
+      - ${MIRAGE_BARN_DIR:-../data/barn}:/data/barn:ro
       - bridge-out:/out
     read_only: true
     cap_drop: [ALL]

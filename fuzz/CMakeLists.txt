@@ -21,8 +21,8 @@ set(MIRAGE_FUZZ_SEEDS ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 if(MIRAGE_BUILD_TESTS)
   add_test(NAME fuzz_seeds
            COMMAND mirage-fuzz-seeds ${MIRAGE_FUZZ_SEEDS}
-                   ${PROJECT_SOURCE_DIR}/../shared/barn/worlds/world_001.txt
-                   ${PROJECT_SOURCE_DIR}/../shared/barn/containment_walls.txt)
+                   ${PROJECT_SOURCE_DIR}/data/barn/worlds/world_001.txt
+                   ${PROJECT_SOURCE_DIR}/data/barn/containment_walls.txt)
   set_tests_properties(fuzz_seeds PROPERTIES FIXTURES_SETUP fuzz_seeds TIMEOUT 300)
 endif()
 

@@ -16,7 +16,7 @@ SECONDS_EACH="${2:-60}"
 shift 2 2>/dev/null || shift $#
 NAMES=("$@")
 [ ${#NAMES[@]} -gt 0 ] || NAMES=(plan_request hallucinate_request model_file data_file config)
-BARN="${MIRAGE_SHARED_DIR:-$(cd .. && pwd)/shared}/barn"
+BARN="${MIRAGE_BARN_DIR:-$PWD/data/barn}"
 SEEDS="$BUILD/fuzz/seeds"
 "$BUILD/fuzz/mirage-fuzz-seeds" "$SEEDS" "$BARN/worlds/world_001.txt" "$BARN/containment_walls.txt" >/dev/null
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}"

@@ -20,7 +20,7 @@ PACKAGES=(
   ros-core libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
 )
-# The container test (tests/containers/containers_test.sh, ../shared/CONTAINERS.md): podman and
+# The container test (tests/containers/containers_test.sh, docs/containers.md): podman and
 # compose, and debootstrap for the base image; yamllint for the manifests. Installed with their
 # recommended packages: podman needs netavark, aardvark-dns (compose's service names),
 # slirp4netns, fuse-overlayfs and catatonit from them.

@@ -5,7 +5,7 @@
 # time and score) and where the trajectory and its picture are.
 # Usage: scripts/quickstart.sh [--world N] [--policy NAME] [--server HOST:PORT] [--stream]
 #                              [--real-time] [--sim kinematic|physics] [--outline KIND]
-#   --world N        the BARN world (a number of ../shared/barn/worlds), default 1
+#   --world N        the BARN world (a number of data/barn/worlds), default 1
 #   --policy NAME    lfh-1.0 (default), lfh-0.4, hlsd-1.0, hlsd-0.4, hlsd-*-safety, dwa
 #   --server H:P     use a running server (repeat for replicas) instead of starting one
 #   --stream         PlanStream sessions instead of unary requests

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduces RESULTS.md's tables: every shipped planner and DWA on the BARN worlds of
-# ../shared/barn (200), 3 seeds each, in both simulators - the kinematic one with the whole
+# data/barn (200), 3 seeds each, in both simulators - the kinematic one with the whole
 # Jackal's outline (chassis and wheels) counted, and the MuJoCo Jackal - plus HLSD with its
 # safety layer (kinematic). Writes results/{kinematic,physics}/<policy>/{runs.csv,summary.json,
 # trajectories/} and results/tables.md (the tables RESULTS.md quotes, the sim-to-sim gap among

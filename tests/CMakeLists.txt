@@ -51,6 +51,7 @@ mirage_test(backprop_test core/nn/backprop_test.cc DEPS mirage::nn)
 mirage_test(trainer_test core/nn/trainer_test.cc DEPS mirage::nn)
 mirage_test(half_matrix_test core/nn/half_matrix_test.cc DEPS mirage::proto_convert)
 mirage_test(barn_world_test core/sim/barn_world_test.cc DEPS mirage::sim)
+mirage_test(barn_paths_test core/sim/barn_paths_test.cc DEPS mirage::sim)
 mirage_test(barn_metric_test core/sim/barn_metric_test.cc DEPS mirage::sim)
 mirage_test(robot_outline_test core/sim/robot_outline_test.cc DEPS mirage::sim)
 mirage_test(lidar_simulator_test core/sim/lidar_simulator_test.cc DEPS mirage::sim)
@@ -184,7 +185,7 @@ add_dependencies(bridge_end_to_end_test mirage-server)
 add_test(NAME bridge_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge_cli_test.sh $<TARGET_FILE:mirage-bridge>
                  $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models
-                 ${PROJECT_SOURCE_DIR}/../shared)
+                 ${PROJECT_SOURCE_DIR}/data/barn)
 set_tests_properties(bridge_cli PROPERTIES TIMEOUT 300)
 mirage_test(planner_link_test bridge/planner_link_test.cc
             DEPS mirage::bridge_link mirage::proto_convert)
@@ -212,16 +213,21 @@ if(TARGET mirage::bridge_ros)
   add_test(NAME ros_robot
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros_robot_test.sh
                    $<TARGET_FILE:ros_robot_test> $<TARGET_FILE:ros_sim_test>
-                   $<TARGET_FILE:mirage-ros-sim> ${PROJECT_SOURCE_DIR}/../shared/barn)
+                   $<TARGET_FILE:mirage-ros-sim> ${PROJECT_SOURCE_DIR}/data/barn)
   set_tests_properties(ros_robot PROPERTIES TIMEOUT 120)
   # The whole loop over ROS: roscore, mirage-server, mirage-bridge --robot ros, mirage-ros-sim.
   add_test(NAME ros_bridge
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros_bridge_test.sh
                    $<TARGET_FILE:mirage-bridge> $<TARGET_FILE:mirage-ros-sim>
                    $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models
-                   ${PROJECT_SOURCE_DIR}/../shared/barn)
+                   ${PROJECT_SOURCE_DIR}/data/barn)
   set_tests_properties(ros_bridge PROPERTIES TIMEOUT 180)
 endif()
+
+# The repository stands alone: nothing names a path outside it (tests/repo/).
+add_test(NAME self_contained
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/self_contained_test.py
+                 ${PROJECT_SOURCE_DIR})
 
 # Style: every C++ source is clang-formatted (.clang-format).
 find_program(CLANG_FORMAT clang-format)

@@ -31,6 +31,7 @@
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_format.h"
 #include "bridge/ros/ros_convert.h"
+#include "core/sim/barn_paths.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/episode.h"
 #include "proto/convert/sim_model_flags.h"
@@ -56,17 +57,6 @@ struct Flags {
   mirage::proto_convert::SimModelOptions sim_model;  // --sim, --outline, --physics-config
 };
 
-// A world given as a number (world_NNN.txt of the shared worlds: $MIRAGE_SHARED_DIR/barn/
-// worlds, else ../shared/barn/worlds) or as a path.
-std::string WorldPath(const std::string& world) {
-  if (!world.empty() && world.find_first_not_of("0123456789") == std::string::npos) {
-    const char* env = std::getenv("MIRAGE_SHARED_DIR");
-    const std::string shared = env != nullptr && *env != '\0' ? env : "../shared";
-    return absl::StrFormat("%s/barn/worlds/world_%03d.txt", shared, std::stoi(world));
-  }
-  return world;
-}
-
 void OnSigterm(int) { ros::requestShutdown(); }
 
 // The newest cmd_vel and when it came (steady clock).
@@ -83,13 +73,14 @@ struct CommandInbox {
 };
 
 int Run(const Flags& flags) {
-  const std::string world_path = WorldPath(flags.world);
-  const std::string walls_path =
-      flags.walls.empty()
-          ? (std::filesystem::path(world_path).parent_path() / ".." / "containment_walls.txt")
-                .string()
-          : flags.walls;
-  absl::StatusOr<sim::BarnWorld> world = sim::LoadBarnWorld(world_path, walls_path);
+  absl::StatusOr<std::string> world_path = sim::ResolveBarnWorld(flags.world);
+  if (!world_path.ok()) {
+    std::fprintf(stderr, "mirage-ros-sim: %s\n",
+                 std::string(world_path.status().message()).c_str());
+    return 1;
+  }
+  const std::string walls_path = flags.walls.empty() ? sim::WallsBeside(*world_path) : flags.walls;
+  absl::StatusOr<sim::BarnWorld> world = sim::LoadBarnWorld(*world_path, walls_path);
   if (!world.ok()) {
     std::fprintf(stderr, "mirage-ros-sim: %s\n", std::string(world.status().message()).c_str());
     return 1;
@@ -222,7 +213,9 @@ int main(int argc, char** argv) {
 
   Flags flags;
   CLI::App app{"A simulated robot on ROS 1 topics: a BARN world stepped in real time."};
-  app.add_option("--world", flags.world, "BARN world number or world file")->capture_default_str();
+  app.add_option("--world", flags.world,
+                 "BARN world number (of data/barn, or $MIRAGE_BARN_DIR) or world file")
+      ->capture_default_str();
   app.add_option("--walls", flags.walls, "containment walls file (default: beside the worlds)");
   app.add_option("--rate", flags.rate_hz, "physics steps and sensor messages per second")
       ->check(CLI::Range(1.0, 200.0))

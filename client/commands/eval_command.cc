@@ -26,6 +26,7 @@
 #include "client/render/world_map.h"
 #include "core/eval/evaluation.h"
 #include "core/planning/planner_factory.h"
+#include "core/sim/barn_paths.h"
 #include "proto/convert/model_file.h"
 #include "proto/convert/planner_config.h"
 #include "proto/convert/sim_model_flags.h"
@@ -38,18 +39,9 @@ namespace fs = std::filesystem;
 // Pictures are drawn by default for evaluations of up to this many worlds.
 constexpr size_t kAutoPictureWorlds = 20;
 
-// The worlds folder when --worlds is not given: $MIRAGE_SHARED_DIR/barn/worlds, else the
-// checkout's ../shared/barn/worlds seen from the repository root (or from inside it).
-std::string DefaultWorldsDir() {
-  if (const char* env = std::getenv("MIRAGE_SHARED_DIR"); env != nullptr && *env != '\0') {
-    return std::string(env) + "/barn/worlds";
-  }
-  for (const char* candidate : {"../shared/barn/worlds", "../../shared/barn/worlds"}) {
-    std::error_code ec;
-    if (fs::is_directory(candidate, ec)) return candidate;
-  }
-  return "../shared/barn/worlds";
-}
+// The worlds folder when --worlds is not given: the BARN folder's worlds/ (data/barn of the
+// repository, or $MIRAGE_BARN_DIR).
+std::string DefaultWorldsDir() { return sim::DefaultBarnDir() + "/worlds"; }
 
 // The process's own command line (Linux /proc), arguments with spaces quoted.
 std::string CommandLine() {
@@ -271,8 +263,7 @@ int RunEval(const EvalOptions& o) {
   ctx.options = &o;
   ctx.command_line = CommandLine();
   ctx.worlds_dir = o.worlds.empty() ? DefaultWorldsDir() : o.worlds;
-  ctx.walls = o.walls.empty() ? (fs::path(ctx.worlds_dir) / ".." / "containment_walls.txt").string()
-                              : o.walls;
+  ctx.walls = o.walls.empty() ? sim::WallsOfWorldsDir(ctx.worlds_dir) : o.walls;
   ctx.threads = o.threads > 0 ? o.threads
                               : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
@@ -362,8 +353,8 @@ void RegisterEval(CLI::App* app, int* exit_code) {
                   "see config/navigation.textproto; default: built-in)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--worlds", options->worlds,
-                  "Folder of world_NNN.txt files (default: $MIRAGE_SHARED_DIR/barn/worlds, else "
-                  "../shared/barn/worlds from the repository root)");
+                  "Folder of world_NNN.txt files (default: $MIRAGE_BARN_DIR/worlds, else the "
+                  "repository's data/barn/worlds)");
   cmd->add_option("--walls", options->walls,
                   "Containment walls file (default: WORLDS/../containment_walls.txt)");
   cmd->add_option("--world-list", options->world_list,

@@ -14,7 +14,7 @@
 
 namespace mirage::eval {
 
-// Parses a trajectory in the exchange format of ../shared/barn/README.md: the header
+// Parses a trajectory in the exchange format of data/barn/README.md: the header
 // "t,x,y,yaw", then one row of four finite numbers per line (seconds from the start of the run,
 // world frame metres, radians), t strictly increasing, at least one row. CRLF line ends and one
 // final newline are accepted; anything else (a blank line, a missing or extra field, a bad

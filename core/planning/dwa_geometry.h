@@ -439,8 +439,8 @@ inline double PathDistance(const std::vector<Vec2>& path, size_t first, size_t l
   return best;
 }
 
-// Brings one score term to a common scale over the admissible samples (ALGORITHMS.md 4: the
-// paper normalises each term before weighting). 'benefit' false: smaller is better.
+// Brings one score term to a common scale over the admissible samples (the DWA paper
+// normalises each term before weighting). 'benefit' false: smaller is better.
 inline void Normalize(DwaNormalization mode, bool benefit, std::vector<double>* values) {
   std::vector<double>& x = *values;
   if (x.empty()) return;

@@ -15,7 +15,7 @@
 
 namespace mirage::planning {
 
-// The LfH deployment pipeline (ALGORITHMS.md 2, "LfH deployment"), every component switchable.
+// The LfH deployment pipeline (docs/deployment.md, "LfH"), every component switchable.
 struct LfhConfig {
   // 1. Path: the request's global path, or (plan_locally) A* on a grid built from the scan.
   bool plan_locally = true;

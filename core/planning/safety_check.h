@@ -11,7 +11,7 @@
 
 namespace mirage::planning {
 
-// The MPC-style collision check of the LfH deployment (ALGORITHMS.md 2.4): the candidate
+// The MPC-style collision check of the LfH deployment (docs/deployment.md): the candidate
 // (v, w) is perturbed by Gaussian noise 'rollouts' times, each perturbed command is rolled
 // forward on the unicycle for steps x step_s seconds, and the footprint's outline points are
 // tested against the real scan by beam: a point collides when it lies at or beyond the range
@@ -20,9 +20,9 @@ namespace mirage::planning {
 struct SafetyConfig {
   int rollouts = 16;
   int steps = 10;
-  double step_s = 0.05;                                  // 0.5 s look-ahead
-  double v_noise = 0.05;                                 // m/s, standard deviation
-  double w_noise = 0.1;                                  // rad/s
+  double step_s = 0.05;   // 0.5 s look-ahead
+  double v_noise = 0.05;  // m/s, standard deviation
+  double w_noise = 0.1;   // rad/s
   // The checked outline: the Jackal in plan view, chassis and wheels (0.458 x 0.416 m; the
   // authors checked the chassis, 0.42 x 0.33), plus 2 cm.
   geometry::Footprint footprint{0.458, 0.416, 0.02, 0.0};

@@ -10,7 +10,7 @@
 
 namespace mirage::sim {
 
-// The BARN Challenge score of one run (../shared/barn/README.md):
+// The BARN Challenge score of one run (data/barn/README.md):
 // success * OT / clip(T, low * OT, 8 OT), with low = 2 (2024 rules, max 0.5) or 4 (2022-2023
 // rules, max 0.25). 'time' is the traversal time T (seconds), 'optimal_time' OT.
 double BarnScore(bool success, double time, double optimal_time, double low_clip);

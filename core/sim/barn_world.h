@@ -12,7 +12,7 @@
 
 namespace mirage::sim {
 
-// One BARN benchmark world (../shared/barn/README.md): a grid of cells, each '#' a cylinder of
+// One BARN benchmark world (data/barn/README.md): a grid of cells, each '#' a cylinder of
 // obstacle_radius at the cell centre, plus the containment walls shared by all worlds. World
 // frame, metres; cell (r, c) has its centre at cell00 + resolution * (r, c) (rows along +x).
 struct BarnWorld {

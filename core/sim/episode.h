@@ -54,7 +54,7 @@ struct EpisodeConfig {
   absl::Status Validate() const;
 };
 
-// One row of a trajectory (the exchange format of ../shared/barn/README.md).
+// One row of a trajectory (the exchange format of data/barn/README.md).
 struct TrajectoryPoint {
   double t = 0.0;  // seconds from the start of the run
   double x = 0.0, y = 0.0, yaw = 0.0;

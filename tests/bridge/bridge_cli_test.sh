@@ -2,12 +2,12 @@
 # End-to-end: the main job as a user runs it - a real mirage-server on port 0 and the real
 # mirage-bridge driving the simulated robot through BARN worlds with shipped models, unary and
 # streaming, printing the outcome and writing the trajectory and its picture; bad input refused.
-# Usage: bridge_cli_test.sh MIRAGE_BRIDGE MIRAGE_SERVER MODELS_DIR SHARED_DIR
+# Usage: bridge_cli_test.sh MIRAGE_BRIDGE MIRAGE_SERVER MODELS_DIR BARN_DIR
 set -euo pipefail
 BRIDGE="$1"
 SERVER="$2"
 MODELS="$3"
-SHARED="$4"
+BARN="$4"
 WORK="$(mktemp -d)"
 cleanup() {
   [ -n "${PID:-}" ] && kill "$PID" 2>/dev/null && wait "$PID" 2>/dev/null || true
@@ -15,7 +15,7 @@ cleanup() {
 }
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-export MIRAGE_SHARED_DIR="$SHARED"
+export MIRAGE_BARN_DIR="$BARN"
 
 "$SERVER" --address 127.0.0.1:0 --models "$MODELS" --log-level warn > "$WORK/server.out" 2>&1 &
 PID=$!

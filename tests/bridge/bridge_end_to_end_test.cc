@@ -23,6 +23,7 @@
 #include "core/eval/closed_loop.h"
 #include "core/planning/planner_factory.h"
 #include "core/sim/barn_world.h"
+#include "tests/support/barn_dir.h"
 #include "tests/support/server_process.h"
 #include "tests/support/shipped_models.h"
 #include "tests/support/tcp_delay_proxy.h"
@@ -33,7 +34,7 @@ namespace {
 using bridge::CycleReport;
 using bridge::CycleState;
 
-std::string Shared() { return std::string(MIRAGE_SOURCE_DIR) + "/../shared/barn/"; }
+std::string Shared() { return testing::BarnDir() + "/"; }
 
 sim::BarnWorld World(int index) {
   absl::StatusOr<sim::BarnWorld> w =

@@ -37,7 +37,7 @@ free_port() {
 export ROS_HOME="$WORK/ros_home" ROS_LOG_DIR="$WORK/ros_home/log"
 export ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
 unset ROS_NAMESPACE
-if [ -n "${MIRAGE_SHARED_DIR:-}" ]; then BARN="$MIRAGE_SHARED_DIR/barn"; fi
+if [ -n "${MIRAGE_BARN_DIR:-}" ]; then BARN="$MIRAGE_BARN_DIR"; fi
 
 for attempt in 1 2 3; do
   PORT="$(free_port)"

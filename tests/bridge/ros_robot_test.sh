@@ -31,9 +31,9 @@ free_port() {
 export ROS_HOME="$WORK/ros_home" ROS_LOG_DIR="$WORK/ros_home/log"
 export ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
 unset ROS_NAMESPACE
-# $MIRAGE_SHARED_DIR wins over the argument, as in tests/support/shared_dir.h.
-if [ -n "${MIRAGE_SHARED_DIR:-}" ]; then BARN="$MIRAGE_SHARED_DIR/barn"; fi
-export MIRAGE_SHARED_DIR="$(dirname "$BARN")"
+# $MIRAGE_BARN_DIR wins over the argument, as in tests/support/barn_dir.h.
+if [ -n "${MIRAGE_BARN_DIR:-}" ]; then BARN="$MIRAGE_BARN_DIR"; fi
+export MIRAGE_BARN_DIR="$BARN"
 T0=$(date +%s)
 
 # No master: both fail within their timeouts, with the URI in the message.

@@ -19,7 +19,7 @@
 #include "bridge/ros/ros_robot.h"
 #include "gtest/gtest.h"
 #include "tests/bridge/ros_test_support.h"
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 #include "tests/support/temp_dir.h"
 
 extern char** environ;

@@ -4,9 +4,9 @@
 set -euo pipefail
 MIRAGE="$1"
 HERE="$(cd "$(dirname "$0")" && pwd)"
-SHARED="${MIRAGE_SHARED_DIR:-$HERE/../../../shared}"
-WORLDS="$SHARED/barn/worlds"
-[ -d "$WORLDS" ] || { echo "FAIL: no BARN worlds at $WORLDS (set MIRAGE_SHARED_DIR)" >&2; exit 1; }
+BARN="${MIRAGE_BARN_DIR:-$HERE/../../data/barn}"
+WORLDS="$BARN/worlds"
+[ -d "$WORLDS" ] || { echo "FAIL: no BARN worlds at $WORLDS (set MIRAGE_BARN_DIR)" >&2; exit 1; }
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }

@@ -138,18 +138,18 @@ grep -q "unary only" "$WORK/bench_check_stream.err" ||
 
 # plan from a recorded run: a one-world evaluation's trajectory replayed at t = 3 s through the
 # server gives a finite command; a time outside the run is refused.
-SHARED="${MIRAGE_SHARED_DIR:-$MODELS/../../shared}"
-"$MIRAGE" eval -q --no-pictures -p "$MODELS/hlsd-1.0.model" --worlds "$SHARED/barn/worlds" \
+BARN="${MIRAGE_BARN_DIR:-$MODELS/../data/barn}"
+"$MIRAGE" eval -q --no-pictures -p "$MODELS/hlsd-1.0.model" --worlds "$BARN/worlds" \
   --world-list 1 -o "$WORK/eval" > /dev/null || fail "eval of world 1 failed"
 TRAJ="$WORK/eval/hlsd-1.0/trajectories/world_001_seed_1.csv"
-"$MIRAGE" plan --server "127.0.0.1:$PORT" -p hlsd-1.0 --world "$SHARED/barn/worlds/world_001.txt" \
+"$MIRAGE" plan --server "127.0.0.1:$PORT" -p hlsd-1.0 --world "$BARN/worlds/world_001.txt" \
   --trajectory "$TRAJ" --time 3 --json > "$WORK/replay.json" || fail "plan --trajectory failed"
 /usr/bin/python3 - "$WORK/replay.json" <<'PY' || fail "plan --trajectory: $(cat "$WORK/replay.json")"
 import json, math, sys
 r = json.load(open(sys.argv[1]))
 assert math.isfinite(r["v"]) and math.isfinite(r["w"]) and r["v"] > 0.1, r
 PY
-if "$MIRAGE" plan --server "127.0.0.1:$PORT" --world "$SHARED/barn/worlds/world_001.txt" \
+if "$MIRAGE" plan --server "127.0.0.1:$PORT" --world "$BARN/worlds/world_001.txt" \
   --trajectory "$TRAJ" --time 1e6 2> "$WORK/replay.err"; then
   fail "a time outside the run was accepted"
 fi

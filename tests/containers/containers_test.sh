@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The container images end to end, with podman on this machine (../shared/CONTAINERS.md):
+# The container images end to end, with podman on this machine (docs/containers.md, "These machines"):
 #  1. installs podman, buildah, podman-compose, runc and debootstrap when missing;
 #  2. makes the base image debian:bookworm-slim without a registry: debootstrap (minbase) from
 #     the mirror that this machine's apt sources name, trimmed as Debian's -slim images are, and
@@ -27,7 +27,7 @@
 #   --keep            leave the compose stack running (then: podman-compose -p mirage-ct down -v)
 # Environment:
 #   MIRAGE_CONTAINERS_CACHE  cache folder (default /var/cache/mirage-containers)
-#   MIRAGE_BARN_DIR          the BARN folder (default $MIRAGE_SHARED_DIR/barn, else ../shared/barn)
+#   MIRAGE_BARN_DIR          the BARN folder (default the repository's data/barn)
 #   MIRAGE_WORLD             the world the bridge drives (default 1)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -52,10 +52,7 @@ while [ $# -gt 0 ]; do
 done
 
 CACHE="${MIRAGE_CONTAINERS_CACHE:-/var/cache/mirage-containers}"
-if [ -z "${MIRAGE_BARN_DIR:-}" ]; then
-  if [ -n "${MIRAGE_SHARED_DIR:-}" ]; then MIRAGE_BARN_DIR="$MIRAGE_SHARED_DIR/barn"
-  else MIRAGE_BARN_DIR="$(cd "$ROOT/.." && pwd)/shared/barn"; fi
-fi
+MIRAGE_BARN_DIR="$(cd "${MIRAGE_BARN_DIR:-$ROOT/data/barn}" && pwd)"
 export MIRAGE_BARN_DIR
 export MIRAGE_WORLD="${MIRAGE_WORLD:-1}"
 BASE_IMAGE=docker.io/library/debian:bookworm-slim
@@ -67,7 +64,7 @@ PROJECT=mirage-ct
 COMPOSE=(podman-compose -p "$PROJECT" -f docker/compose.yaml)
 OUT="$ROOT/out/containers"
 mkdir -p "$OUT"
-# crun and the default ulimits fail on these machines (CONTAINERS.md); harmless elsewhere.
+# crun and the default ulimits fail on these machines (docs/containers.md); harmless elsewhere.
 export CONTAINERS_CONF="$ROOT/tests/containers/containers.conf"
 
 passed=0

@@ -65,6 +65,20 @@ class Session {
   std::unique_ptr<grpc::ClientReaderWriter<v1::PlanRequest, v1::PlanResponse>> stream_;
 };
 
+// A session on connection 'id' that has completed a cycle, retried for up to 5 s while the
+// server refuses it as at capacity (UNAVAILABLE: it has not yet seen an earlier session end);
+// null if it never got in.
+std::unique_ptr<Session> OpenWhenFree(const std::string& target, int id) {
+  const auto until = std::chrono::steady_clock::now() + seconds(5);
+  while (std::chrono::steady_clock::now() < until) {
+    auto session = std::make_unique<Session>(Connection(target, id));
+    if (session->Cycle()) return session;
+    EXPECT_EQ(session->Status().error_code(), grpc::StatusCode::UNAVAILABLE);
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return nullptr;
+}
+
 class StreamLimitsEndToEndTest : public ::testing::Test {
  protected:
   // A server with 'limits' (a textproto limits block's body).
@@ -104,31 +118,23 @@ TEST_F(StreamLimitsEndToEndTest, SessionsPastMaxStreamsAreRefusedOverEveryConnec
   // One ends: its place is free again (once the server has seen the end).
   EXPECT_TRUE(open[1]->Close().ok());
   open.erase(open.begin() + 1);
-  bool admitted = false;
-  const auto until = std::chrono::steady_clock::now() + seconds(5);
-  while (!admitted && std::chrono::steady_clock::now() < until) {
-    auto session = std::make_unique<Session>(Connection(server.target(), 4));
-    if (session->Cycle()) {
-      admitted = true;
-      open.push_back(std::move(session));
-    } else {
-      EXPECT_EQ(session->Status().error_code(), grpc::StatusCode::UNAVAILABLE);
-      std::this_thread::sleep_for(milliseconds(20));
-    }
-  }
-  EXPECT_TRUE(admitted) << "a closed session frees its place";
+  std::unique_ptr<Session> next = OpenWhenFree(server.target(), 4);
+  EXPECT_NE(next, nullptr) << "a closed session frees its place";
+  if (next != nullptr) open.push_back(std::move(next));
   for (auto& session : open) EXPECT_TRUE(session->Close().ok());
-  // Unary Plan is not a session: it is answered while the sessions are full.
-  Session a(Connection(server.target(), 5));
-  Session b(Connection(server.target(), 6));
-  Session c(Connection(server.target(), 7));
-  ASSERT_TRUE(a.Cycle() && b.Cycle() && c.Cycle());
+  // Unary Plan is not a session: it is answered while the sessions are full. (The server sees
+  // the closes above a moment after they return: each new session waits for its place.)
+  std::vector<std::unique_ptr<Session>> full;
+  for (int id : {5, 6, 7}) {
+    full.push_back(OpenWhenFree(server.target(), id));
+    ASSERT_NE(full.back(), nullptr) << "session on connection " << id;
+  }
   auto stub = v1::Planner::NewStub(Connection(server.target(), 8));
   grpc::ClientContext context;
   context.set_deadline(In(seconds(10)));
   v1::PlanResponse response;
   EXPECT_TRUE(stub->Plan(&context, testing::OpenPlanRequest("hlsd-1.0"), &response).ok());
-  for (Session* session : {&a, &b, &c}) EXPECT_TRUE(session->Close().ok());
+  for (auto& session : full) EXPECT_TRUE(session->Close().ok());
 }
 
 TEST_F(StreamLimitsEndToEndTest, StreamsPastOneConnectionsLimitWaitForAPlaceAndNoneFails) {

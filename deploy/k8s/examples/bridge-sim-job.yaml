@@ -1,8 +1,8 @@
 # An example, not part of kustomization.yaml: the robot bridge driving the built-in simulated
 # robot through BARN world 1 against the cluster's planners, as a one-off Job (a smoke test of
 # a deployment). A real bridge runs next to its robot, outside the cluster, with --robot ros.
-# The image is mirage-bridge with the BARN worlds baked in (docker/bridge-barn.Dockerfile): the
-# worlds are not in the repository, so the plain mirage-bridge image needs them mounted at
+# The image is mirage-bridge with the BARN worlds baked in (docker/bridge-barn.Dockerfile, built
+# from the repository's data/barn): the plain mirage-bridge image needs them mounted at
 # /data/barn.
 #   kubectl apply -f deploy/k8s/examples/bridge-sim-job.yaml
 #   kubectl logs -f job/mirage-bridge-sim

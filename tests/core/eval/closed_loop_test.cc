@@ -11,7 +11,7 @@
 
 #include "absl/strings/numbers.h"
 #include "core/planning/dwa_planner.h"
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 
 namespace mirage::eval {
 namespace {

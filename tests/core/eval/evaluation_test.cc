@@ -8,7 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "core/eval/trajectory_replay.h"
 #include "core/planning/dwa_planner.h"
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 #include "tests/support/temp_dir.h"
 
 namespace mirage::eval {

@@ -8,7 +8,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/sim/episode.h"
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 #include "tests/support/temp_dir.h"
 
 namespace mirage::eval {

@@ -1,4 +1,4 @@
-// The optimality property of both hallucination techniques (ALGORITHMS.md, section 3): in the
+// The optimality property of both hallucination techniques (docs/hallucination.md): in the
 // hallucinated world the recorded plan is collision-free and no path from c_c to c_g is
 // shorter, checked by a shortest-path search on a fine C-space grid with the robot as a disc
 // of the footprint's half width.

@@ -17,7 +17,7 @@
 #include "core/sim/barn_metric.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/lidar_simulator.h"
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 
 // Counts heap allocations while g_count_allocations is set (the per-cycle allocation check).
 namespace {
@@ -386,7 +386,7 @@ TEST(NavigatorTest, DISABLED_AllWorlds) {
   int reached = 0, total = 0, contact = 0;
   double worst = 1.0, us = 0.0;
   for (int index = 1; index < 300; ++index) {
-    if (index % 3 == 0) continue;  // held back (../shared/barn/README.md)
+    if (index % 3 == 0) continue;  // held back (data/barn/README.md)
     absl::StatusOr<sim::BarnWorld> world = LoadWorld(index);
     ASSERT_TRUE(world.ok()) << world.status();
     Navigator navigator{NavigatorConfig{}};

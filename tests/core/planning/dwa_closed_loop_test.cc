@@ -19,7 +19,7 @@
 #include "core/sim/barn_world.h"
 #include "core/sim/episode.h"
 #include "tests/core/planning/dwa_test_inputs.h"
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 
 namespace mirage::planning {
 namespace {

@@ -38,6 +38,14 @@ void AddWall(PlanInput* in, double d) {
   }
 }
 
+// A wall along the way on the left at y = d (robot frame).
+void AddLeftWall(PlanInput* in, double d) {
+  for (int i = 0; i < in->scan.layout.beams; ++i) {
+    const double s = std::sin(in->scan.layout.BeamAngle(i));
+    if (s > 1e-3 && d / s < in->scan.ranges[i]) in->scan.ranges[i] = static_cast<float>(d / s);
+  }
+}
+
 TEST(HlsdPlannerTest, SoberCommandIsTheNetworksOnTheRealScan) {
   const auto model = LoadModel("hlsd-1.0");
   const HlsdPlanner planner(model, HlsdConfig{});
@@ -113,30 +121,43 @@ TEST(HlsdPlannerTest, SafetyLayerPassesSafeCommandsAndNeverReturnsAColliding) {
   EXPECT_EQ(guarded.info().name, "hlsd-1.0");
   EXPECT_TRUE(guarded.info().safety);
   int follows = 0, guarded_cycles = 0;
-  for (double wall = 0.24; wall < 1.5; wall += 0.02) {
+  // Walls across the way from 1 cm ahead of the checked outline (0.458 m long + 2 cm: its front
+  // at 0.249 m), and walls along the left from 1 cm beside it (its side at 0.228 m) with the
+  // goal ahead-left: the network trained with clearance keeps off walls ahead, and its turn
+  // towards a goal beyond a wall beside it is what the guard has to stop.
+  std::vector<PlanInput> scenes;
+  for (double wall = 0.26; wall < 1.5; wall += 0.02) {
     for (double gy : {-2.0, 0.0, 2.0}) {
-      PlanInput in = OpenField({5.0, gy});
-      in.velocity = {1.0, 0.0};
-      AddWall(&in, wall);
-      const absl::StatusOr<PlanOutput> g = guarded.Plan(in);
-      const absl::StatusOr<PlanOutput> s = sober.Plan(in);
-      ASSERT_TRUE(g.ok() && s.ok());
-      if (g->mode == Mode::kFollow) {
-        ++follows;
-        EXPECT_EQ(g->cmd.v, s->cmd.v) << "a safe command passes unchanged";
-        EXPECT_EQ(g->cmd.w, s->cmd.w);
-      } else {
-        ++guarded_cycles;
-        EXPECT_TRUE(g->mode == Mode::kSlowDown || g->mode == Mode::kRecovery);
-        EXPECT_FALSE(g->diagnostics.reason.empty());
-      }
-      // Property: the command's own rollout stays clear of the wall.
-      const SafetyCheck check(config.check, in.scan);
-      geometry::Pose2 pose;
-      for (int k = 0; k < config.check.steps; ++k) {
-        pose = robot::Integrate(pose, g->cmd, config.check.step_s);
-        EXPECT_FALSE(check.Collides(pose)) << "wall " << wall << " goal y " << gy;
-      }
+      scenes.push_back(OpenField({5.0, gy}));
+      AddWall(&scenes.back(), wall);
+    }
+  }
+  for (double side = 0.24; side < 0.6; side += 0.02) {
+    for (double gy : {0.5, 2.0, 5.0}) {
+      scenes.push_back(OpenField({2.0, gy}));
+      AddLeftWall(&scenes.back(), side);
+    }
+  }
+  for (PlanInput& in : scenes) {
+    in.velocity = {1.0, 0.0};
+    const absl::StatusOr<PlanOutput> g = guarded.Plan(in);
+    const absl::StatusOr<PlanOutput> s = sober.Plan(in);
+    ASSERT_TRUE(g.ok() && s.ok());
+    if (g->mode == Mode::kFollow) {
+      ++follows;
+      EXPECT_EQ(g->cmd.v, s->cmd.v) << "a safe command passes unchanged";
+      EXPECT_EQ(g->cmd.w, s->cmd.w);
+    } else {
+      ++guarded_cycles;
+      EXPECT_TRUE(g->mode == Mode::kSlowDown || g->mode == Mode::kRecovery);
+      EXPECT_FALSE(g->diagnostics.reason.empty());
+    }
+    // Property: the command's own rollout stays clear of the walls.
+    const SafetyCheck check(config.check, in.scan);
+    geometry::Pose2 pose;
+    for (int k = 0; k < config.check.steps; ++k) {
+      pose = robot::Integrate(pose, g->cmd, config.check.step_s);
+      EXPECT_FALSE(check.Collides(pose)) << "goal " << in.goal.x << ", " << in.goal.y;
     }
   }
   EXPECT_GT(follows, 0);

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 
 #include "core/sim/barn_world.h"
 

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 
 #include <dirent.h>
 

@@ -18,7 +18,7 @@
 #include "core/sim/jackal_model.h"
 #include "core/sim/physics_model.h"
 #include "core/sim/robot_outline.h"
-#include "tests/support/shared_dir.h"
+#include "tests/support/barn_dir.h"
 
 namespace mirage::sim {
 namespace {
