@@ -59,6 +59,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(proto)
+add_subdirectory(logging)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(bridge)

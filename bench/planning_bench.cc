@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/percentile.h"
 #include "core/common/rng.h"
 #include "core/planning/planner_factory.h"
 #include "core/sim/barn_paths.h"
@@ -85,9 +86,8 @@ void RunCycles(benchmark::State& state, const planning::Planner& planner, bool w
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     k = (k + 1) % local.size();
   }
-  std::sort(us.begin(), us.end());
-  state.counters["p50_us"] = us[us.size() / 2];
-  state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  state.counters["p50_us"] = common::Percentile(&us, 50);
+  state.counters["p99_us"] = common::Percentile(&us, 99);
   state.SetItemsProcessed(state.iterations());
 }
 

@@ -5,10 +5,10 @@
 #include "absl/strings/str_cat.h"
 #include "client/service/channel.h"
 #include "core/common/atomic_file.h"
+#include "logging/logging.h"
 #include "mirage/config/v1/bridge.pb.h"
 #include "proto/convert/config_text.h"
 #include "proto/convert/planner_config.h"
-#include "server/logging.h"
 
 namespace mirage::bridge {
 namespace {
@@ -52,7 +52,7 @@ absl::Status BridgeSettings::Validate() const {
                                    &ros.cmd_vel_topic, &ros.goal_reached_topic}) {
     if (topic->empty()) return absl::InvalidArgumentError("ros: a topic name is empty");
   }
-  if (!server::logging::IsLevelName(log_level)) {
+  if (!logging::IsLevelName(log_level)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "log.level '", log_level, "' is not one of trace, debug, info, warn, error, off"));
   }

@@ -22,8 +22,8 @@
 #include "core/common/version.h"
 #include "core/sim/barn_paths.h"
 #include "core/sim/episode.h"
+#include "logging/logging.h"
 #include "proto/convert/sim_model_flags.h"
-#include "server/logging.h"
 #ifdef MIRAGE_HAVE_ROS
 #include "bridge/ros/ros_robot.h"
 #endif
@@ -31,7 +31,7 @@
 namespace {
 
 namespace bridge = mirage::bridge;
-namespace logging = mirage::server::logging;
+namespace logging = mirage::logging;
 
 struct Flags {
   std::string config_path;

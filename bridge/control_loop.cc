@@ -5,13 +5,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "logging/logging.h"
 #include "proto/convert/plan_request.h"
-#include "server/logging.h"
 
 namespace mirage::bridge {
 namespace {
-
-namespace logging = server::logging;
 
 double SteadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -8,6 +8,7 @@
 #include "bridge/replica_set.h"
 #include "bridge/stream_session.h"
 #include "client/service/planner_client.h"
+#include "proto/convert/grpc_status.h"
 
 namespace mirage::bridge {
 namespace {
@@ -60,7 +61,7 @@ class UnaryLink final : public PlannerLink {
         last_server_ = replicas_->target(i);
         return response;
       }
-      last = client::FromGrpcStatus(s, replicas_->target(i));
+      last = proto_convert::FromGrpcStatus(s, replicas_->target(i));
       if (!Retryable(s.error_code())) break;
       replicas_->Failed(i, Clock::now());
     }
@@ -128,7 +129,7 @@ class StreamLink final : public PlannerLink {
         // A stream that ends without an error and without an answer is a lost stream too.
         last = s.ok() ? absl::UnavailableError(
                             absl::StrCat(replicas_->target(i), ": the stream ended unanswered"))
-                      : client::FromGrpcStatus(s, replicas_->target(i));
+                      : proto_convert::FromGrpcStatus(s, replicas_->target(i));
         retry = s.ok() || Retryable(s.error_code());
       }
       session_->Close();  // an answer that still comes would be stale

@@ -19,7 +19,8 @@ mirage_library(service_client
   SOURCES
     service/channel.cc
     service/planner_client.cc
-  DEPS mirage::grpc_api mirage::grpc_health mirage::common absl::status absl::statusor)
+  DEPS mirage::grpc_api mirage::grpc_health mirage::grpc_status mirage::common absl::status
+       absl::statusor)
 
 # The `mirage` command line.
 mirage_library(commands

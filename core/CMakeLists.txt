@@ -4,7 +4,10 @@ mirage_library(common
   SOURCES
     common/atomic_file.cc
     common/crc32c.cc
+    common/json_string.cc
+    common/percentile.cc
     common/quote.cc
+    common/status_codes.cc
   DEPS absl::status absl::statusor absl::strings)
 
 mirage_library(geometry

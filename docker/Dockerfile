@@ -40,6 +40,7 @@ COPY CMakeLists.txt ./
 COPY cmake/ cmake/
 COPY core/ core/
 COPY proto/ proto/
+COPY logging/ logging/
 COPY server/ server/
 COPY client/ client/
 COPY bridge/ bridge/

@@ -23,6 +23,10 @@ mirage_library(proto_convert
     convert/planner_config.cc
   DEPS mirage::proto mirage::hallucination mirage::nn mirage::planning mirage::sim)
 
+# The one mapping between core statuses and gRPC's (server, client and bridge).
+mirage_library(grpc_status SOURCES convert/grpc_status.cc
+  DEPS gRPC::grpc++ absl::status absl::strings)
+
 # Which simulated robot a run drives (kinematic or MuJoCo, its outline, the physics config), for
 # mirage eval, mirage-bridge --robot sim and mirage-ros-sim.
 mirage_library(sim_model SOURCES convert/sim_model.cc

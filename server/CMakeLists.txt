@@ -1,6 +1,3 @@
-# Structured logging (spdlog) for the server and the robot bridge.
-mirage_library(logging SOURCES logging.cc DEPS spdlog::spdlog absl::strings absl::status)
-
 # The planning service: a thin gRPC adapter over core::Planner.
 mirage_library(server_lib
   SOURCES
@@ -11,8 +8,7 @@ mirage_library(server_lib
     policy_registry.cc
     server_config.cc
     transport.cc
-    status_map.cc
-  DEPS mirage::grpc_api mirage::proto_convert mirage::planning mirage::logging)
+  DEPS mirage::grpc_api mirage::grpc_status mirage::proto_convert mirage::planning mirage::logging)
 
 # Prometheus metrics: registry, the server's families and the /metrics HTTP endpoint (no gRPC),
 # and the gRPC server interceptor that records every RPC into them.
@@ -21,7 +17,7 @@ mirage_library(server_metrics
     metrics/http_endpoint.cc
     metrics/metrics_registry.cc
     metrics/server_metrics.cc
-  DEPS absl::flat_hash_map absl::flat_hash_set absl::hash absl::status
+  DEPS mirage::common absl::flat_hash_map absl::flat_hash_set absl::hash absl::status
        absl::statusor absl::strings absl::span Threads::Threads)
 mirage_library(server_metrics_grpc
   SOURCES metrics/metrics_interceptor.cc

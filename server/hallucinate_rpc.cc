@@ -1,8 +1,8 @@
 #include "server/hallucinate_rpc.h"
 
 #include "absl/strings/str_format.h"
+#include "proto/convert/grpc_status.h"
 #include "proto/convert/hallucinate_request.h"
-#include "server/status_map.h"
 
 namespace mirage::server {
 
@@ -14,7 +14,7 @@ grpc::Status HandleHallucinate(const v1::HallucinateRequest& request,
   response->Clear();
   absl::StatusOr<proto_convert::HallucinateQuery> query =
       proto_convert::ToHallucinateQuery(request, defaults, limits);
-  if (!query.ok()) return ToGrpcStatus(query.status());
+  if (!query.ok()) return proto_convert::ToGrpcStatus(query.status());
   proto_convert::ToHallucinateResponseHeader(query->config, response);
   response->mutable_configurations()->Reserve(static_cast<int>(query->configurations.size()));
   size_t bytes = response->ByteSizeLong();
@@ -41,7 +41,7 @@ grpc::Status HandleHallucinate(const v1::HallucinateRequest& request,
       });
   if (!s.ok()) {
     response->Clear();
-    return ToGrpcStatus(s);
+    return proto_convert::ToGrpcStatus(s);
   }
   return grpc::Status::OK;
 }

@@ -5,7 +5,7 @@
 #include <chrono>
 
 #include "absl/strings/str_cat.h"
-#include "server/logging.h"
+#include "logging/logging.h"
 
 namespace mirage::server {
 

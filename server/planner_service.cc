@@ -3,9 +3,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/common/quote.h"
+#include "logging/logging.h"
+#include "proto/convert/grpc_status.h"
 #include "proto/convert/plan_request.h"
-#include "server/logging.h"
-#include "server/status_map.h"
 
 namespace mirage::server {
 
@@ -77,9 +77,9 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
                                      "; this server has: ", absl::StrJoin(registry.Names(), ", ")));
   }
   absl::StatusOr<planning::PlanInput> input = proto_convert::ToPlanInput(request);
-  if (!input.ok()) return ToGrpcStatus(input.status());
+  if (!input.ok()) return proto_convert::ToGrpcStatus(input.status());
   absl::StatusOr<planning::PlanOutput> output = planner->Plan(*input);
-  if (!output.ok()) return ToGrpcStatus(output.status());
+  if (!output.ok()) return proto_convert::ToGrpcStatus(output.status());
   // A command ready after the deadline is not sent as if in time (gRPC resolves a server's
   // deadlines to whole milliseconds, so a client's 1 us becomes 1 ms here).
   if (Expired(deadline)) {

@@ -4,10 +4,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/common/atomic_file.h"
+#include "logging/logging.h"
 #include "mirage/config/v1/server.pb.h"
 #include "proto/convert/config_text.h"
 #include "proto/convert/planner_config.h"
-#include "server/logging.h"
 
 namespace mirage::server {
 namespace {
@@ -110,7 +110,7 @@ absl::Status ServerSettings::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("metrics.address '", metrics_address, "' is not host:port"));
   }
-  if (!server::logging::IsLevelName(log_level)) {
+  if (!logging::IsLevelName(log_level)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "log.level '", log_level, "' is not one of trace, debug, info, warn, error, off"));
   }

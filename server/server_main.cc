@@ -15,8 +15,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/common/version.h"
+#include "logging/logging.h"
 #include "server/admin_service.h"
-#include "server/logging.h"
 #include "server/metrics/http_endpoint.h"
 #include "server/metrics/metrics_interceptor.h"
 #include "server/metrics/server_metrics.h"
@@ -28,7 +28,7 @@
 namespace {
 
 namespace server = mirage::server;
-namespace logging = mirage::server::logging;
+namespace logging = mirage::logging;
 namespace metrics = mirage::server::metrics;
 
 struct Flags {

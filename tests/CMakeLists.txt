@@ -50,6 +50,8 @@ mirage_test(trajectory_hallucination_test core/hallucination/trajectory_hallucin
 mirage_test(backprop_test core/nn/backprop_test.cc DEPS mirage::nn)
 mirage_test(trainer_test core/nn/trainer_test.cc DEPS mirage::nn)
 mirage_test(half_matrix_test core/nn/half_matrix_test.cc DEPS mirage::proto_convert)
+mirage_test(status_codes_test core/common/status_codes_test.cc
+            DEPS mirage::common mirage::grpc_status)
 mirage_test(barn_world_test core/sim/barn_world_test.cc DEPS mirage::sim)
 mirage_test(barn_paths_test core/sim/barn_paths_test.cc DEPS mirage::sim)
 mirage_test(barn_metric_test core/sim/barn_metric_test.cc DEPS mirage::sim)
@@ -68,6 +70,7 @@ mirage_test(progress_monitor_test core/navigation/progress_monitor_test.cc
             DEPS mirage::navigation)
 mirage_test(navigator_test core/navigation/navigator_test.cc DEPS mirage::navigation mirage::sim)
 mirage_test(planner_test core/planning/planner_test.cc DEPS mirage::planner_api)
+mirage_test(local_goal_test core/planning/local_goal_test.cc DEPS mirage::planner_api mirage::common)
 mirage_test(dwa_planner_test core/planning/dwa_planner_test.cc DEPS mirage::dwa mirage::sim)
 mirage_test(dwa_closed_loop_test core/planning/dwa_closed_loop_test.cc DEPS mirage::dwa mirage::sim)
 mirage_test(scan_resampler_test core/planning/scan_resampler_test.cc DEPS mirage::planning)
@@ -109,7 +112,7 @@ add_dependencies(hallucinate_end_to_end_test mirage-server)
 # balancing over two servers.
 mirage_test(server_config_test server/server_config_test.cc DEPS mirage::server_lib)
 mirage_test(far_goal_test server/far_goal_test.cc DEPS mirage::server_lib)
-mirage_test(logging_test server/logging_test.cc DEPS mirage::logging)
+mirage_test(logging_test logging/logging_test.cc DEPS mirage::logging)
 foreach(t server_admin_end_to_end_test tls_end_to_end_test
          metrics_end_to_end_test load_balancing_end_to_end_test bounded_requests_end_to_end_test)
   mirage_test(${t} server/${t}.cc DEPS mirage::grpc_api mirage::grpc_health mirage::service_client)
@@ -227,6 +230,11 @@ endif()
 # The repository stands alone: nothing names a path outside it (tests/repo/).
 add_test(NAME self_contained
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/self_contained_test.py
+                 ${PROJECT_SOURCE_DIR})
+
+# The layers keep their shape: core/ includes no transport, client/ no server/ (tests/repo/).
+add_test(NAME layering
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/layering_test.py
                  ${PROJECT_SOURCE_DIR})
 
 # Style: every C++ source is clang-formatted (.clang-format).

@@ -21,12 +21,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "bridge/ros/ros_convert.h"
-#include "server/logging.h"
+#include "logging/logging.h"
 
 namespace mirage::bridge {
 namespace {
 
-namespace logging = server::logging;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kRecentGoals = 8;            // goals ReportGoalReached can still name

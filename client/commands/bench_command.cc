@@ -15,6 +15,8 @@
 #include "client/commands/commands.h"
 #include "client/commands/server_options.h"
 #include "client/service/channel.h"
+#include "core/common/percentile.h"
+#include "core/common/status_codes.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
 
@@ -56,29 +58,8 @@ v1::PlanRequest BenchRequest(const std::string& policy) {
   return r;
 }
 
-const char* CodeName(grpc::StatusCode c) {
-  switch (c) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    default:
-      return "OTHER";
-  }
+absl::string_view CodeName(grpc::StatusCode c) {
+  return common::StatusCodeName(static_cast<int>(c));
 }
 
 // Opens 'o.connections' channels (distinct channel ids: distinct connections) and a stub of
@@ -137,12 +118,9 @@ int RunBench(const BenchOptions& o) {
   std::sort(all.begin(), all.end());
   int64_t count = result.not_serving;
   for (const auto& [c, n] : codes) count += n;
-  auto pct = [&all](double p) {
-    if (all.empty()) return 0.0;
-    const size_t i =
-        std::min(all.size() - 1, static_cast<size_t>(p / 100.0 * static_cast<double>(all.size())));
-    return all[i];
-  };
+  const double max_us = all.empty() ? 0.0 : all.back();
+  const double min_us = all.empty() ? 0.0 : all.front();
+  auto pct = [&all](double p) { return common::Percentile(&all, p); };
   double mean = 0.0;
   for (double v : all) mean += v;
   mean = all.empty() ? 0.0 : mean / static_cast<double>(all.size());
@@ -162,8 +140,8 @@ int RunBench(const BenchOptions& o) {
         "\"mean_us\": %.1f, \"p50_us\": %.1f, \"p90_us\": %.1f, \"p99_us\": %.1f, "
         "\"max_us\": %.1f, \"codes\": {%s}}\n",
         o.rpc, service, o.stream ? "stream" : "unary", o.concurrency, o.connections, count,
-        static_cast<int64_t>(all.size()), total_s, qps, mean, pct(50), pct(90), pct(99),
-        all.empty() ? 0.0 : all.back(), code_json);
+        static_cast<int64_t>(all.size()), total_s, qps, mean, pct(50), pct(90), pct(99), max_us,
+        code_json);
   } else {
     const std::string what =
         check ? (service.empty() ? "health Check of the server"
@@ -173,8 +151,8 @@ int RunBench(const BenchOptions& o) {
                 o.connections);
     std::printf("  Count:        %lld\n", static_cast<long long>(count));
     std::printf("  Total:        %.2f s\n", total_s);
-    std::printf("  Slowest:      %.1f us\n", all.empty() ? 0.0 : all.back());
-    std::printf("  Fastest:      %.1f us\n", all.empty() ? 0.0 : all.front());
+    std::printf("  Slowest:      %.1f us\n", max_us);
+    std::printf("  Fastest:      %.1f us\n", min_us);
     std::printf("  Average:      %.1f us\n", mean);
     std::printf("  Requests/sec: %.1f\n\nLatency distribution:\n", qps);
     for (double p : {10.0, 25.0, 50.0, 75.0, 90.0, 95.0, 99.0, 99.9}) {
@@ -182,7 +160,8 @@ int RunBench(const BenchOptions& o) {
     }
     std::printf("\nStatus code distribution:\n");
     for (const auto& [c, n] : codes) {
-      std::printf("  [%s]  %lld responses\n", CodeName(c), static_cast<long long>(n));
+      std::printf("  [%s]  %lld responses\n", std::string(CodeName(c)).c_str(),
+                  static_cast<long long>(n));
     }
     if (result.not_serving > 0) {
       std::printf("  [OK, NOT_SERVING]  %lld responses\n",

@@ -10,37 +10,11 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "core/common/atomic_file.h"
+#include "core/common/json_string.h"
 #include "core/common/version.h"
 
 namespace mirage::client {
 namespace {
-
-std::string JsonString(absl::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += absl::StrFormat("\\u%04x", static_cast<unsigned char>(c));
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 // A finite double for JSON (non-finite values, which JSON cannot hold, become null).
 std::string JsonNumber(double v) {
@@ -83,18 +57,19 @@ absl::Status WriteSummaryJson(const std::string& path, const EvalPolicy& policy,
     }
   }
   std::vector<std::string> fields = {
-      absl::StrCat("\"policy\": ", JsonString(policy.name)),
-      absl::StrCat("\"policy_spec\": ", JsonString(policy.spec)),
-      absl::StrCat("\"kind\": ", JsonString(info.kind)),
-      absl::StrCat("\"model_version\": ", JsonString(info.version)),
+      absl::StrCat("\"policy\": ", common::JsonString(policy.name)),
+      absl::StrCat("\"policy_spec\": ", common::JsonString(policy.spec)),
+      absl::StrCat("\"kind\": ", common::JsonString(info.kind)),
+      absl::StrCat("\"model_version\": ", common::JsonString(info.version)),
       absl::StrCat("\"safety\": ", info.safety ? "true" : "false"),
       absl::StrCat("\"global_path\": ", ctx.options->no_global_path ? "false" : "true"),
       absl::StrCat("\"max_speed\": ", JsonNumber(ctx.options->max_speed)),
-      absl::StrCat("\"sim\": ", JsonString(ctx.options->sim_model.sim)),
-      absl::StrCat("\"outline\": ", JsonString(ctx.options->sim_model.outline)),
-      absl::StrCat("\"physics_config\": ", JsonString(ctx.options->sim_model.physics_config)),
+      absl::StrCat("\"sim\": ", common::JsonString(ctx.options->sim_model.sim)),
+      absl::StrCat("\"outline\": ", common::JsonString(ctx.options->sim_model.outline)),
+      absl::StrCat("\"physics_config\": ",
+                   common::JsonString(ctx.options->sim_model.physics_config)),
       absl::StrCat("\"worlds\": [", absl::StrJoin(ctx.world_indices, ", "), "]"),
-      absl::StrCat("\"worlds_dir\": ", JsonString(ctx.worlds_dir)),
+      absl::StrCat("\"worlds_dir\": ", common::JsonString(ctx.worlds_dir)),
       absl::StrCat("\"first_seed\": ", ctx.options->first_seed),
       absl::StrCat("\"seeds\": ", ctx.options->seeds),
       absl::StrCat("\"threads\": ", ctx.threads),
@@ -113,11 +88,11 @@ absl::Status WriteSummaryJson(const std::string& path, const EvalPolicy& policy,
       absl::StrCat("\"compute_us_p99\": ", JsonNumber(s.compute_us_p99)),
       absl::StrCat("\"plan_errors\": ", s.plan_errors),
       absl::StrCat("\"runs_with_plan_errors\": ", s.runs_with_plan_errors),
-      absl::StrCat("\"first_plan_error\": ", JsonString(first_error)),
-      absl::StrCat("\"planner_config\": ", JsonString(ctx.options->config)),
-      absl::StrCat("\"navigation_config\": ", JsonString(ctx.options->navigation_config)),
-      absl::StrCat("\"command_line\": ", JsonString(ctx.command_line)),
-      absl::StrCat("\"mirage_version\": ", JsonString(kMirageVersion)),
+      absl::StrCat("\"first_plan_error\": ", common::JsonString(first_error)),
+      absl::StrCat("\"planner_config\": ", common::JsonString(ctx.options->config)),
+      absl::StrCat("\"navigation_config\": ", common::JsonString(ctx.options->navigation_config)),
+      absl::StrCat("\"command_line\": ", common::JsonString(ctx.command_line)),
+      absl::StrCat("\"mirage_version\": ", common::JsonString(kMirageVersion)),
       absl::StrCat("\"wall_time_s\": ", JsonNumber(wall_s)),
   };
   return common::WriteFileAtomically(

@@ -10,6 +10,7 @@
 #include "client/commands/server_options.h"
 #include "client/service/planner_client.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "proto/convert/grpc_status.h"
 
 namespace mirage::client {
 
@@ -43,8 +44,9 @@ void RegisterHealth(CLI::App* app, int* exit_code) {
     grpc::health::v1::HealthCheckResponse response;
     const grpc::Status s = stub->Check(&context, request, &response);
     if (!s.ok()) {
-      std::fprintf(stderr, "mirage health: %s\n",
-                   std::string(FromGrpcStatus(s, o->server.target).message()).c_str());
+      std::fprintf(
+          stderr, "mirage health: %s\n",
+          std::string(proto_convert::FromGrpcStatus(s, o->server.target).message()).c_str());
       *exit_code = 1;
       return;
     }

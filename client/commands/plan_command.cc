@@ -17,6 +17,7 @@
 #include "client/commands/server_options.h"
 #include "client/service/planner_client.h"
 #include "core/common/atomic_file.h"
+#include "core/common/json_string.h"
 #include "proto/convert/plan_request.h"
 
 namespace mirage::client {
@@ -61,21 +62,6 @@ const char* ModeName(v1::Mode m) {
     default:
       return "unspecified";
   }
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += absl::StrFormat("\\u%04x", c);
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 std::string Hex(const std::string& bytes) {
@@ -218,10 +204,11 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
           "{\"policy\": %s, \"v\": %.6f, \"w\": %.6f, \"mode\": \"%s\", \"local_goal\": [%.6f, "
           "%.6f], \"collision_probability\": %.4f, \"planned_path\": %s, \"reason\": %s, "
           "\"compute_us\": %.1f, \"model_version\": %s, \"planner_state\": \"%s\"}\n",
-          JsonString(o->policy).c_str(), r->cmd().v(), r->cmd().w(), ModeName(r->mode()),
+          common::JsonString(o->policy).c_str(), r->cmd().v(), r->cmd().w(), ModeName(r->mode()),
           d.local_goal().x(), d.local_goal().y(), d.collision_probability(),
-          d.planned_path() ? "true" : "false", JsonString(d.reason()).c_str(), r->compute_us(),
-          JsonString(r->model_version()).c_str(), Hex(r->planner_state()).c_str());
+          d.planned_path() ? "true" : "false", common::JsonString(d.reason()).c_str(),
+          r->compute_us(), common::JsonString(r->model_version()).c_str(),
+          Hex(r->planner_state()).c_str());
     } else {
       std::printf("%s: v %.3f m/s, w %.3f rad/s, mode %s%s%s\n", o->policy.c_str(), r->cmd().v(),
                   r->cmd().w(), ModeName(r->mode()), d.reason().empty() ? "" : " - ",

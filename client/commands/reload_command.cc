@@ -10,6 +10,7 @@
 #include "client/commands/server_options.h"
 #include "client/service/planner_client.h"
 #include "mirage/v1/admin_service.grpc.pb.h"
+#include "proto/convert/grpc_status.h"
 
 namespace mirage::client {
 
@@ -39,8 +40,9 @@ void RegisterReload(CLI::App* app, int* exit_code) {
     v1::ReloadModelsResponse response;
     const grpc::Status s = stub->ReloadModels(&context, v1::ReloadModelsRequest{}, &response);
     if (!s.ok()) {
-      std::fprintf(stderr, "mirage reload: %s\n",
-                   std::string(FromGrpcStatus(s, o->server.target).message()).c_str());
+      std::fprintf(
+          stderr, "mirage reload: %s\n",
+          std::string(proto_convert::FromGrpcStatus(s, o->server.target).message()).c_str());
       *exit_code = 1;
       return;
     }

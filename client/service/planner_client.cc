@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "absl/strings/str_cat.h"
+#include "proto/convert/grpc_status.h"
 
 namespace mirage::client {
 namespace {
@@ -13,12 +14,6 @@ void SetDeadline(grpc::ClientContext* context, double timeout_s) {
 }
 
 }  // namespace
-
-absl::Status FromGrpcStatus(const grpc::Status& status, const std::string& target) {
-  if (status.ok()) return absl::OkStatus();
-  return absl::Status(static_cast<absl::StatusCode>(status.error_code()),
-                      absl::StrCat(target, ": ", status.error_message()));
-}
 
 PlannerClient::PlannerClient(const std::string& target)
     : target_(target),
@@ -41,7 +36,7 @@ absl::StatusOr<v1::ListPoliciesResponse> PlannerClient::ListPolicies(double time
   SetDeadline(&context, timeout_s);
   v1::ListPoliciesResponse response;
   const grpc::Status s = stub_->ListPolicies(&context, v1::ListPoliciesRequest{}, &response);
-  if (!s.ok()) return FromGrpcStatus(s, target_);
+  if (!s.ok()) return proto_convert::FromGrpcStatus(s, target_);
   return response;
 }
 
@@ -51,7 +46,7 @@ absl::StatusOr<v1::PlanResponse> PlannerClient::Plan(const v1::PlanRequest& requ
   SetDeadline(&context, timeout_s);
   v1::PlanResponse response;
   const grpc::Status s = stub_->Plan(&context, request, &response);
-  if (!s.ok()) return FromGrpcStatus(s, target_);
+  if (!s.ok()) return proto_convert::FromGrpcStatus(s, target_);
   return response;
 }
 
@@ -61,7 +56,7 @@ absl::StatusOr<v1::HallucinateResponse> PlannerClient::Hallucinate(
   SetDeadline(&context, timeout_s);
   v1::HallucinateResponse response;
   const grpc::Status s = stub_->Hallucinate(&context, request, &response);
-  if (!s.ok()) return FromGrpcStatus(s, target_);
+  if (!s.ok()) return proto_convert::FromGrpcStatus(s, target_);
   return response;
 }
 

@@ -13,9 +13,6 @@
 
 namespace mirage::client {
 
-// The core status for a gRPC status: same code, the message prefixed with the server address.
-absl::Status FromGrpcStatus(const grpc::Status& status, const std::string& target);
-
 // A connection to a planning server (mirage.v1.Planner), every call with a deadline. Shared by
 // the CLI's online commands and the robot bridge.
 class PlannerClient {

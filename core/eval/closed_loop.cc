@@ -7,22 +7,9 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/common/percentile.h"
 
 namespace mirage::eval {
-namespace {
-
-// The nearest-rank percentile 'p' (in (0, 100]) of 'values' (reordered); 0 when empty.
-double Percentile(std::vector<double>* values, double p) {
-  if (values->empty()) return 0.0;
-  const size_t n = values->size();
-  size_t rank = static_cast<size_t>(std::ceil(p / 100.0 * static_cast<double>(n)));
-  rank = std::clamp<size_t>(rank, 1, n);
-  std::nth_element(values->begin(), values->begin() + static_cast<ptrdiff_t>(rank - 1),
-                   values->end());
-  return (*values)[rank - 1];
-}
-
-}  // namespace
 
 RunRecord RunClosedLoop(const sim::BarnWorld& world, const planning::Planner& planner,
                         const ClosedLoopConfig& config, uint64_t seed) {
@@ -89,8 +76,8 @@ RunRecord RunClosedLoop(const sim::BarnWorld& world, const planning::Planner& pl
         (geometry::Vec2{path[k].x, path[k].y} - geometry::Vec2{path[k - 1].x, path[k - 1].y})
             .Norm();
   }
-  record.compute_us_p50 = Percentile(&compute_us, 50.0);
-  record.compute_us_p99 = Percentile(&compute_us, 99.0);
+  record.compute_us_p50 = common::Percentile(&compute_us, 50.0);
+  record.compute_us_p99 = common::Percentile(&compute_us, 99.0);
   return record;
 }
 

@@ -133,24 +133,13 @@ absl::StatusOr<PlanOutput> DwaPlanner::Plan(const PlanInput& input) const {
     return std::move(out);
   };
 
-  // The local goal: the first point of the path ahead (from the one nearest the robot on) at
-  // least local_goal_distance away, the path's end when none is, or the goal without a path.
-  // Both within the planning reach (local_goal.h): a far goal is a direction.
+  // The local goal, as the other planners pick it (local_goal.h): the first point of the path
+  // ahead farther than local_goal_distance, the path's end when none is, or the goal without
+  // a path. Both within the planning reach: a far goal is a direction.
   const std::vector<Vec2> path = PathAhead(input.global_path);
   const Vec2 goal = WithinReach(input.goal);
-  size_t path_last = 0;
-  Vec2 local_goal = goal;
-  if (!path.empty()) {
-    path_last = path.size() - 1;
-    const double lgd2 = cfg.local_goal_distance * cfg.local_goal_distance;
-    for (size_t i = 0; i < path.size(); ++i) {
-      if (path[i].SquaredNorm() >= lgd2) {
-        path_last = i;
-        break;
-      }
-    }
-    local_goal = path[path_last];
-  }
+  const size_t path_last = LocalGoalIndex(path, cfg.local_goal_distance);
+  const Vec2 local_goal = path.empty() ? goal : path[path_last];
   const double lg_norm = local_goal.Norm();
   out.diagnostics.local_goal = lg_norm > 1e-9 ? local_goal * (1.0 / lg_norm) : Vec2{1.0, 0.0};
 

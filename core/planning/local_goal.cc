@@ -21,19 +21,17 @@ std::vector<geometry::Vec2> PathAhead(const std::vector<geometry::Vec2>& path) {
   return ahead;
 }
 
+size_t LocalGoalIndex(const std::vector<geometry::Vec2>& path, double distance) {
+  const double d2 = distance * distance;
+  for (size_t i = 0; i < path.size(); ++i) {
+    if (path[i].SquaredNorm() > d2) return i;
+  }
+  return path.empty() ? 0 : path.size() - 1;
+}
+
 geometry::Vec2 LocalGoalDirection(const std::vector<geometry::Vec2>& path, geometry::Vec2 goal,
                                   double distance) {
-  geometry::Vec2 target = goal;
-  if (!path.empty()) {
-    target = path.back();
-    const double d2 = distance * distance;
-    for (const geometry::Vec2& p : path) {
-      if (p.SquaredNorm() > d2) {
-        target = p;
-        break;
-      }
-    }
-  }
+  const geometry::Vec2 target = path.empty() ? goal : path[LocalGoalIndex(path, distance)];
   const double n = target.Norm();
   if (n < 1e-9) return {1.0, 0.0};
   return target * (1.0 / n);

@@ -27,9 +27,12 @@ inline geometry::Vec2 WithinReach(geometry::Vec2 p) {
 // each point WithinReach, up to and including the first point at or beyond the reach.
 std::vector<geometry::Vec2> PathAhead(const std::vector<geometry::Vec2>& path);
 
-// The local goal the policies steer for, as a unit vector in the robot frame: towards the
-// first point of 'path' (already trimmed by PathAhead) farther than 'distance' from the robot;
-// the path's last point when none is; 'goal' when the path is empty; straight ahead when that
+// The index of the local goal on 'path' (already trimmed by PathAhead): its first point farther
+// than 'distance' from the robot, or its last point when none is. 0 for an empty path.
+size_t LocalGoalIndex(const std::vector<geometry::Vec2>& path, double distance);
+
+// The local goal the policies steer for, as a unit vector in the robot frame: towards
+// path[LocalGoalIndex(path, distance)]; 'goal' when the path is empty; straight ahead when that
 // point is at the robot. 'path' and 'goal' must be within the reach (PathAhead, WithinReach).
 geometry::Vec2 LocalGoalDirection(const std::vector<geometry::Vec2>& path, geometry::Vec2 goal,
                                   double distance);

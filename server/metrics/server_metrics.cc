@@ -3,40 +3,16 @@
 #include <mutex>
 
 #include "absl/hash/hash.h"
+#include "core/common/status_codes.h"
 
 namespace mirage::server::metrics {
 namespace {
 
-constexpr std::array<absl::string_view, 17> kCodeNames = {
-    "OK",
-    "CANCELLED",
-    "UNKNOWN",
-    "INVALID_ARGUMENT",
-    "DEADLINE_EXCEEDED",
-    "NOT_FOUND",
-    "ALREADY_EXISTS",
-    "PERMISSION_DENIED",
-    "RESOURCE_EXHAUSTED",
-    "FAILED_PRECONDITION",
-    "ABORTED",
-    "OUT_OF_RANGE",
-    "UNIMPLEMENTED",
-    "INTERNAL",
-    "UNAVAILABLE",
-    "DATA_LOSS",
-    "UNAUTHENTICATED",
-};
-constexpr int kUnknownCode = 2;
-
 int NormalisedCode(int code) {
-  return code >= 0 && code < static_cast<int>(kCodeNames.size()) ? code : kUnknownCode;
+  return code >= 0 && code < common::kStatusCodeCount ? code : 2;  // 2: UNKNOWN
 }
 
 }  // namespace
-
-absl::string_view StatusCodeName(int code) {
-  return kCodeNames[static_cast<size_t>(NormalisedCode(code))];
-}
 
 std::vector<double> ServerMetrics::LatencyBuckets() { return DecadeBuckets(-5, 0); }
 
@@ -83,7 +59,8 @@ void ServerMetrics::RequestSeries::Record(int code, double seconds) {
   Counter* counter = by_code_[index].load(std::memory_order_acquire);
   if (counter == nullptr) {
     // Two threads may both look it up; the family returns the same child to both.
-    counter = &requests_->WithLabels({method_, policy_, kCodeNames[index]});
+    counter =
+        &requests_->WithLabels({method_, policy_, common::StatusCodeName(static_cast<int>(index))});
     by_code_[index].store(counter, std::memory_order_release);
   }
   counter->Increment();

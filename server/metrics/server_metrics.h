@@ -12,13 +12,10 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/string_view.h"
+#include "core/common/status_codes.h"
 #include "server/metrics/metrics_registry.h"
 
 namespace mirage::server::metrics {
-
-// The canonical name of a gRPC status code ("OK", "NOT_FOUND", ...); codes outside 0..16 are
-// "UNKNOWN" (as gRPC itself maps them). No gRPC dependency: the numbering is the wire protocol's.
-absl::string_view StatusCodeName(int code);
 
 // The policy label a request is counted under: "" for calls without a policy, "_unknown" for a
 // name the server does not serve (so a client cannot grow the number of series).
@@ -69,7 +66,8 @@ class ServerMetrics {
     Histogram* duration_;
     std::string method_;
     std::string policy_;
-    std::array<std::atomic<Counter*>, 17> by_code_{};  // found on first use of each code
+    std::array<std::atomic<Counter*>, common::kStatusCodeCount>
+        by_code_{};  // found on first use of each code
   };
   // 'policy' as the request named it ("" when the method has none); it is normalised here.
   RequestSeries& ForRequest(absl::string_view method, absl::string_view policy);

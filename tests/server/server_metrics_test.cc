@@ -11,16 +11,6 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-TEST(StatusCodeNameTest, CanonicalNames) {
-  EXPECT_EQ(StatusCodeName(0), "OK");
-  EXPECT_EQ(StatusCodeName(5), "NOT_FOUND");
-  EXPECT_EQ(StatusCodeName(8), "RESOURCE_EXHAUSTED");
-  EXPECT_EQ(StatusCodeName(12), "UNIMPLEMENTED");
-  EXPECT_EQ(StatusCodeName(16), "UNAUTHENTICATED");
-  EXPECT_EQ(StatusCodeName(17), "UNKNOWN");
-  EXPECT_EQ(StatusCodeName(-1), "UNKNOWN");
-}
-
 TEST(ServerMetricsTest, LatencyBucketsSpanTenMicrosecondsToOneSecond) {
   const std::vector<double> b = ServerMetrics::LatencyBuckets();
   EXPECT_EQ(b.front(), 1e-5);

@@ -1,4 +1,4 @@
-#include "server/logging.h"
+#include "logging/logging.h"
 
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
@@ -8,48 +8,17 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/common/json_string.h"
 
-namespace mirage::server::logging {
+namespace mirage::logging {
 namespace {
 
 std::atomic<Format> g_format{Format::kText};
 
-// JSON string contents for 's' (quotes, backslashes and control characters escaped).
-std::string JsonEscape(absl::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          out += absl::StrFormat("\\u%04x", static_cast<unsigned char>(c));
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
-}
-
 // Text values with spaces, quotes or '=' are quoted (logfmt), others bare.
 std::string TextValue(const std::string& v) {
   if (!v.empty() && v.find_first_of(" \"=\n\t") == std::string::npos) return v;
-  return absl::StrCat("\"", JsonEscape(v), "\"");
+  return absl::StrCat("\"", common::JsonEscape(v), "\"");
 }
 
 spdlog::level::level_enum ToSpd(Level level) {
@@ -88,11 +57,11 @@ std::string FormatEvent(Format format, absl::string_view message,
                         std::initializer_list<Field> fields) {
   std::string out;
   if (format == Format::kJson) {
-    absl::StrAppend(&out, "\"msg\":\"", JsonEscape(message), "\"");
+    absl::StrAppend(&out, "\"msg\":\"", common::JsonEscape(message), "\"");
     for (const Field& f : fields) {
-      absl::StrAppend(&out, ",\"", JsonEscape(f.key()), "\":");
+      absl::StrAppend(&out, ",\"", common::JsonEscape(f.key()), "\":");
       if (f.quoted()) {
-        absl::StrAppend(&out, "\"", JsonEscape(f.value()), "\"");
+        absl::StrAppend(&out, "\"", common::JsonEscape(f.value()), "\"");
       } else {
         absl::StrAppend(&out, f.value());
       }
@@ -141,4 +110,4 @@ void Log(Level level, absl::string_view message, std::initializer_list<Field> fi
   logger->log(spd, spdlog::string_view_t(line.data(), line.size()));
 }
 
-}  // namespace mirage::server::logging
+}  // namespace mirage::logging

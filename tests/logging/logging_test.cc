@@ -1,12 +1,12 @@
 // Structured log events: logfmt-style text and one JSON object per line.
-#include "server/logging.h"
+#include "logging/logging.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-namespace mirage::server::logging {
+namespace mirage::logging {
 namespace {
 
 TEST(LoggingTest, TextEventsAreLogfmtWithQuotedValuesWhereNeeded) {
@@ -45,4 +45,4 @@ TEST(LoggingTest, SetupRejectsUnknownLevelsAndFiltersBelowTheLevel) {
 }
 
 }  // namespace
-}  // namespace mirage::server::logging
+}  // namespace mirage::logging

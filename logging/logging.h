@@ -1,5 +1,5 @@
-#ifndef MIRAGE_SERVER_LOGGING_H_
-#define MIRAGE_SERVER_LOGGING_H_
+#ifndef MIRAGE_LOGGING_LOGGING_H_
+#define MIRAGE_LOGGING_LOGGING_H_
 
 #include <cstdint>
 #include <initializer_list>
@@ -13,7 +13,7 @@
 //   text: 2026-12-15T08:00:00.123Z info  reloaded models generation=2 policies=7
 //   json: {"ts":"2026-12-15T08:00:00.123Z","level":"info","msg":"reloaded models",
 //          "generation":2,"policies":7}
-namespace mirage::server::logging {
+namespace mirage::logging {
 
 enum class Format { kText, kJson };
 
@@ -69,6 +69,6 @@ inline void Error(absl::string_view m, std::initializer_list<Field> f = {}) {
 std::string FormatEvent(Format format, absl::string_view message,
                         std::initializer_list<Field> fields);
 
-}  // namespace mirage::server::logging
+}  // namespace mirage::logging
 
-#endif  // MIRAGE_SERVER_LOGGING_H_
+#endif  // MIRAGE_LOGGING_LOGGING_H_
