@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/quote.h"
 
 namespace mirage::sim {
 
@@ -56,8 +57,8 @@ absl::StatusOr<OutlineKind> ParseOutlineKind(absl::string_view name) {
     if (name == OutlineKindName(k)) return k;
   }
   return absl::InvalidArgumentError(
-      absl::StrCat("unknown robot outline '", name.substr(0, 64),
-                   "': one of jackal (chassis and wheels), chassis, fenders"));
+      absl::StrCat("unknown robot outline ", common::QuoteForMessage(name),
+                   ": one of jackal (chassis and wheels), chassis, fenders"));
 }
 
 RobotOutline JackalOutline(OutlineKind kind, const JackalConfig& jackal) {

@@ -1,6 +1,7 @@
 #include "proto/convert/sim_model.h"
 
 #include "absl/strings/str_cat.h"
+#include "core/common/quote.h"
 #include "core/sim/robot_outline.h"
 #include "proto/convert/physics_config.h"
 #ifdef MIRAGE_WITH_PHYSICS
@@ -16,8 +17,8 @@ std::string DescribeSimModel(const SimModelOptions& options) {
 
 absl::Status ApplySimModel(const SimModelOptions& options, sim::EpisodeConfig* episode) {
   if (options.sim != "kinematic" && options.sim != "physics") {
-    return absl::InvalidArgumentError(
-        absl::StrCat("unknown simulator '", options.sim.substr(0, 64), "': kinematic or physics"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "unknown simulator ", common::QuoteForMessage(options.sim), ": kinematic or physics"));
   }
   absl::StatusOr<sim::OutlineKind> kind = sim::ParseOutlineKind(options.outline);
   if (!kind.ok()) return kind.status();
