@@ -71,8 +71,9 @@ std::string Caption(const WorldMapRun& run) {
 }
 
 // The robot's outline at 'pose', part by part.
-void BoxOutline(Canvas& canvas, const MapView& view, const sim::RobotOutline& outline,
-                const geometry::Pose2& pose, const Colour& fill, const Colour& edge, double width) {
+void DrawOutline(Canvas& canvas, const MapView& view, const sim::RobotOutline& outline,
+                 const geometry::Pose2& pose, const Colour& fill, const Colour& edge,
+                 double width) {
   for (const sim::OutlinePart& part : outline.parts) {
     const geometry::OrientedBox b = part.At(pose);
     std::vector<PixelPoint> corners;
@@ -119,7 +120,7 @@ void DrawMapFrame(Canvas& canvas, const MapView& view, const MetricBounds& b, do
 
 // Each run's path (points closer than half a pixel merged) and its end marker.
 void DrawRun(Canvas& canvas, const MapView& view, const WorldMapRun& run,
-             const sim::RobotOutline& box) {
+             const sim::RobotOutline& outline) {
   const sim::EpisodeResult& r = *run.result;
   if (r.trajectory.empty()) return;
   const Colour& c = OutcomeColour(r);
@@ -140,7 +141,7 @@ void DrawRun(Canvas& canvas, const MapView& view, const WorldMapRun& run,
   canvas.Polyline(points, c.WithAlpha(0.85), 2.0 * u);
   const sim::TrajectoryPoint& last = r.trajectory.back();
   if (r.collision) {
-    BoxOutline(canvas, view, box, {last.x, last.y, last.yaw}, c.WithAlpha(0.25), c, 1.5 * u);
+    DrawOutline(canvas, view, outline, {last.x, last.y, last.yaw}, c.WithAlpha(0.25), c, 1.5 * u);
     const double s = 5.0 * u;
     canvas.Line({end.u - s, end.v - s}, {end.u + s, end.v + s}, c, 2.0 * u);
     canvas.Line({end.u - s, end.v + s}, {end.u + s, end.v - s}, c, 2.0 * u);
@@ -268,8 +269,8 @@ void DrawPicture(cairo_t* cr, const Layout& l, const MetricBounds& b, const sim:
   canvas.Text("goal", {goal.u, goal.v - world.goal_tolerance * view.scale - 0.4 * f}, 0.85 * f,
               kGoalColour, Canvas::HAlign::kCentre, Canvas::VAlign::kBottom, true);
   for (const WorldMapRun& run : runs) DrawRun(canvas, view, run, options.collision_outline);
-  BoxOutline(canvas, view, options.collision_outline, world.start, kPaperColour.WithAlpha(0.6),
-             kInkColour, 1.5 * u);
+  DrawOutline(canvas, view, options.collision_outline, world.start, kPaperColour.WithAlpha(0.6),
+              kInkColour, 1.5 * u);
   const PixelPoint start = view(world.start.Position());
   const PixelPoint ahead = view(world.start.Transform({0.5, 0.0}));
   canvas.Arrow(start, ahead, kInkColour, 1.8 * u, 9.0 * u);
