@@ -129,6 +129,7 @@ int RunSim(const bridge::BridgeSettings& s, const Flags& flags, bridge::PlannerL
     mirage::render::WorldMapOptions pic;
     pic.title = absl::StrFormat("%s, %s through mirage-server",
                                 std::filesystem::path(world).filename().string(), s.loop.policy);
+    pic.collision_outline = options.episode.collision_outline;  // the outline that was checked
     if (absl::Status st = mirage::render::RenderWorldMap(flags.picture_out, (*robot)->world(),
                                                          {{"bridge", &r}}, pic);
         !st.ok()) {
