@@ -61,8 +61,6 @@ const char* CycleStateName(CycleState state) {
 
 ControlLoop::ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link)
     : config_(config), robot_(robot), link_(link), navigator_(config.navigator) {
-  request_.set_policy(config_.policy);
-  request_.set_max_speed(config_.max_speed);
   start_wall_ = SteadySeconds();
 }
 
@@ -97,22 +95,14 @@ void ControlLoop::Halt(CycleState state, const std::string& reason) {
 
 void ControlLoop::BuildRequest(const ScanReading& scan, const OdometryReading& odom,
                                const navigation::NavigationStatus& nav, geometry::Vec2 goal) {
-  proto_convert::ToLaserScan(scan.scan, request_.mutable_scan());
-  const geometry::Vec2 g = odom.pose.InverseTransform(goal);
-  request_.mutable_goal()->mutable_robot_frame()->set_x(g.x);
-  request_.mutable_goal()->mutable_robot_frame()->set_y(g.y);
-  request_.mutable_velocity()->set_v(odom.velocity.v);
-  request_.mutable_velocity()->set_w(odom.velocity.w);
-  v1::Path* path = request_.mutable_global_path();
-  path->clear_points();
-  if (config_.global_path && nav.has_path) {
-    for (const geometry::Vec2& p : nav.path) {  // robot frame already
-      v1::Point2D* q = path->add_points();
-      q->set_x(p.x);
-      q->set_y(p.y);
-    }
-  }
-  request_.set_planner_state(state_);
+  input_.scan = scan.scan;
+  input_.goal = odom.pose.InverseTransform(goal);
+  input_.velocity = odom.velocity;
+  input_.global_path.clear();
+  if (config_.global_path && nav.has_path) input_.global_path = nav.path;  // robot frame already
+  input_.max_speed = config_.max_speed;
+  input_.state = state_;
+  proto_convert::ToPlanRequest(config_.policy, input_, &request_);
 }
 
 const CycleReport& ControlLoop::RunCycle() {

@@ -11,6 +11,7 @@
 #include "bridge/planner_link.h"
 #include "bridge/robot_backend.h"
 #include "core/navigation/navigator.h"
+#include "core/planning/planner.h"
 #include "core/robot/unicycle.h"
 #include "mirage/v1/planner_service.pb.h"
 
@@ -118,8 +119,9 @@ class ControlLoop {
   navigation::Navigator navigator_;
   uint64_t goal_sequence_ = 0;
   bool goal_reported_ = false;
-  v1::PlanRequest request_;  // reused every cycle
-  std::string state_;        // planner_state from the last answer
+  planning::PlanInput input_;  // reused every cycle
+  v1::PlanRequest request_;    // reused every cycle
+  std::string state_;          // planner_state from the last answer
   CycleReport report_;
   LoopStats stats_;
   bool stopped_ = false;     // the last cycle was a safety stop

@@ -9,7 +9,9 @@ add_library(mirage_test_support STATIC
   support/test_plans.cc)
 add_library(mirage::test_support ALIAS mirage_test_support)
 target_include_directories(mirage_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mirage_test_support PUBLIC mirage::hallucination mirage::nn GTest::gtest)
+# proto_convert: OpenPlanRequest (open_plan_request.h) builds with proto_convert::ToPlanRequest.
+target_link_libraries(mirage_test_support PUBLIC mirage::hallucination mirage::nn
+                                                 mirage::proto_convert GTest::gtest)
 mirage_set_warnings(mirage_test_support)
 
 # mirage_test(<name> <source> DEPS ...): one gtest binary, its tests registered with CTest.

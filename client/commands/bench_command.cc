@@ -17,8 +17,11 @@
 #include "client/service/channel.h"
 #include "core/common/percentile.h"
 #include "core/common/status_codes.h"
+#include "core/geometry/lidar_spec.h"
+#include "core/planning/planner.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
+#include "proto/convert/plan_request.h"
 
 namespace mirage::client {
 namespace {
@@ -39,22 +42,16 @@ struct BenchOptions {
 
 // An open-field 720-beam request with a cylinder ahead: the typical work of one cycle.
 v1::PlanRequest BenchRequest(const std::string& policy) {
-  v1::PlanRequest r;
-  r.set_policy(policy);
-  v1::LaserScan* s = r.mutable_scan();
-  const double a0 = -2.35619449, inc = 2.0 * 2.35619449 / 719.0;
-  s->set_angle_min(static_cast<float>(a0));
-  s->set_angle_increment(static_cast<float>(inc));
-  s->set_angle_max(static_cast<float>(a0 + 719 * inc));
-  s->set_range_min(0.0f);
-  s->set_range_max(30.0f);
-  for (int i = 0; i < 720; ++i) {
-    const double a = a0 + i * inc;
-    s->add_ranges(std::abs(a) < 0.1 ? 1.5f : std::abs(a) < 1.2 ? 4.0f : 2.0f);
+  planning::PlanInput in;
+  in.scan.layout = geometry::LidarSpec::Ust10lx(30.0);
+  for (int i = 0; i < in.scan.layout.beams; ++i) {
+    const double a = std::abs(in.scan.layout.BeamAngle(i));
+    in.scan.ranges.push_back(a < 0.1 ? 1.5f : a < 1.2 ? 4.0f : 2.0f);
   }
-  r.mutable_goal()->mutable_robot_frame()->set_x(5.0);
-  r.mutable_goal()->mutable_robot_frame()->set_y(0.5);
-  r.mutable_velocity()->set_v(0.5);
+  in.goal = {5.0, 0.5};
+  in.velocity = {0.5, 0.0};
+  v1::PlanRequest r;
+  proto_convert::ToPlanRequest(policy, in, &r);
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/numbers.h"
@@ -18,6 +19,9 @@
 #include "client/service/planner_client.h"
 #include "core/common/atomic_file.h"
 #include "core/common/json_string.h"
+#include "core/geometry/lidar_spec.h"
+#include "core/planning/planner.h"
+#include "core/sim/barn_paths.h"
 #include "proto/convert/plan_request.h"
 
 namespace mirage::client {
@@ -87,9 +91,9 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
     std::string walls;
     std::string trajectory;
     double time = 0.0;
-    double angle_min = -2.35619449;
-    double angle_increment = 2.0 * 2.35619449 / 719.0;
-    double range_min = 0.0;
+    double angle_min = geometry::LidarSpec::Ust10lx().angle_min;  // default: the UST-10LX
+    double angle_increment = geometry::LidarSpec::Ust10lx().angle_increment;
+    double range_min = geometry::LidarSpec::Ust10lx().range_min;
     double range_max = 30.0;
     std::vector<double> goal = {3.0, 0.0};
     std::vector<double> velocity = {0.0, 0.0};
@@ -146,15 +150,12 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
       fail(absl::InvalidArgumentError("give --scan FILE, --open, or --trajectory with --world"), 2);
       return;
     }
-    std::vector<float> ranges(720, std::numeric_limits<float>::infinity());
+    std::vector<float> ranges(geometry::LidarSpec::Ust10lx().beams,
+                              std::numeric_limits<float>::infinity());
     if (!o->trajectory.empty()) {
       if (o->world.empty())
         return fail(absl::InvalidArgumentError("--trajectory needs --world"), 2);
-      const std::string walls =
-          o->walls.empty()
-              ? (std::filesystem::path(o->world).parent_path() / ".." / "containment_walls.txt")
-                    .string()
-              : o->walls;
+      const std::string walls = o->walls.empty() ? sim::WallsBeside(o->world) : o->walls;
       absl::StatusOr<RunView> view = ViewFromRun(o->world, walls, o->trajectory, o->time);
       if (!view.ok()) return fail(view.status(), 1);
       ranges = view->ranges;
@@ -179,21 +180,18 @@ void RegisterPlan(CLI::App* app, int* exit_code) {
       if (!parsed.ok()) return fail(parsed.status(), 1);
       ranges = *std::move(parsed);
     }
+    planning::PlanInput in;
+    in.scan.layout.beams = static_cast<int>(ranges.size());
+    in.scan.layout.angle_min = o->angle_min;
+    in.scan.layout.angle_increment = o->angle_increment;
+    in.scan.layout.range_min = o->range_min;
+    in.scan.layout.range_max = o->range_max;
+    in.scan.ranges = std::move(ranges);
+    in.goal = {o->goal[0], o->goal[1]};
+    in.velocity = {o->velocity[0], o->velocity[1]};
+    in.max_speed = o->max_speed;
     v1::PlanRequest request;
-    request.set_policy(o->policy);
-    v1::LaserScan* s = request.mutable_scan();
-    s->set_angle_min(static_cast<float>(o->angle_min));
-    s->set_angle_increment(static_cast<float>(o->angle_increment));
-    s->set_angle_max(static_cast<float>(o->angle_min + static_cast<double>(ranges.size() - 1) *
-                                                           o->angle_increment));
-    s->set_range_min(static_cast<float>(o->range_min));
-    s->set_range_max(static_cast<float>(o->range_max));
-    s->mutable_ranges()->Assign(ranges.begin(), ranges.end());
-    request.mutable_goal()->mutable_robot_frame()->set_x(o->goal[0]);
-    request.mutable_goal()->mutable_robot_frame()->set_y(o->goal[1]);
-    request.mutable_velocity()->set_v(o->velocity[0]);
-    request.mutable_velocity()->set_w(o->velocity[1]);
-    request.set_max_speed(o->max_speed);
+    proto_convert::ToPlanRequest(o->policy, in, &request);
     absl::StatusOr<PlannerClient> client = PlannerClient::Connect(o->server);
     if (!client.ok()) return fail(client.status(), 2);
     absl::StatusOr<v1::PlanResponse> r = client->Plan(request, o->timeout);

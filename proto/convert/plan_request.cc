@@ -159,4 +159,23 @@ void ToLaserScan(const planning::Scan& scan, v1::LaserScan* out) {
   out->mutable_sensor_pose()->set_yaw(l.mount.yaw);
 }
 
+void ToPlanRequest(const std::string& policy, const planning::PlanInput& input,
+                   v1::PlanRequest* request) {
+  request->set_policy(policy);
+  ToLaserScan(input.scan, request->mutable_scan());
+  request->mutable_goal()->mutable_robot_frame()->set_x(input.goal.x);
+  request->mutable_goal()->mutable_robot_frame()->set_y(input.goal.y);
+  request->mutable_velocity()->set_v(input.velocity.v);
+  request->mutable_velocity()->set_w(input.velocity.w);
+  v1::Path* path = request->mutable_global_path();
+  path->clear_points();
+  for (const geometry::Vec2& p : input.global_path) {
+    v1::Point2D* q = path->add_points();
+    q->set_x(p.x);
+    q->set_y(p.y);
+  }
+  request->set_max_speed(input.max_speed);
+  request->set_planner_state(input.state);
+}
+
 }  // namespace mirage::proto_convert

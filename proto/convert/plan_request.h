@@ -28,6 +28,15 @@ void ToPolicy(const planning::PlannerInfo& info, v1::Policy* policy);
 // with it).
 void ToLaserScan(const planning::Scan& scan, v1::LaserScan* out);
 
+// The request for 'input' under 'policy', the inverse of ToPlanInput: the scan (its layout,
+// mount and ranges), the goal and the global path in the robot frame, the velocity, the speed
+// cap and the state bytes. Every field of 'request' it covers is overwritten (a reused request
+// keeps no old path point). ToPlanInput(ToPlanRequest(in)) is 'in' up to the float32 the wire
+// holds the scan's angles and limits in. The one builder the bridge, `mirage plan`,
+// `mirage bench` and the tests use.
+void ToPlanRequest(const std::string& policy, const planning::PlanInput& input,
+                   v1::PlanRequest* request);
+
 }  // namespace mirage::proto_convert
 
 #endif  // MIRAGE_PROTO_CONVERT_PLAN_REQUEST_H_

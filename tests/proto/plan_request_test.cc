@@ -5,8 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
 #include <utility>
+#include <vector>
 
+#include "core/common/rng.h"
 #include "core/planning/planner_factory.h"
 #include "tests/support/shipped_models.h"
 
@@ -41,6 +44,60 @@ TEST(PlanRequestTest, RobotFrameRequestMapsFieldForField) {
   EXPECT_EQ(in->state, "abc");
   ASSERT_EQ(in->global_path.size(), 1u);
   EXPECT_TRUE(planning::ValidatePlanInput(*in).ok());
+}
+
+// Property: ToPlanRequest is ToPlanInput's inverse, field for field, for random inputs (the
+// scan's angles and limits up to the float32 the wire holds them in), and a reused request
+// keeps nothing of the previous one.
+TEST(PlanRequestTest, ToPlanRequestRoundTripsThroughToPlanInput) {
+  common::Rng rng(11);
+  v1::PlanRequest request;  // reused, as the bridge does
+  for (int trial = 0; trial < 200; ++trial) {
+    planning::PlanInput in;
+    in.scan.layout.beams = static_cast<int>(rng.UniformInt(1, 2000));
+    in.scan.layout.angle_min = rng.Uniform(-3.1, 0.0);
+    in.scan.layout.angle_increment = rng.Uniform(1e-4, 6.2 / in.scan.layout.beams);
+    in.scan.layout.range_min = rng.Uniform(0.0, 0.2);
+    in.scan.layout.range_max = rng.Uniform(1.0, 60.0);
+    in.scan.layout.mount = {rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), rng.Uniform(-3, 3)};
+    for (int i = 0; i < in.scan.layout.beams; ++i) {
+      in.scan.ranges.push_back(static_cast<float>(rng.Uniform(0.0, 70.0)));
+    }
+    in.goal = {rng.Uniform(-1e3, 1e3), rng.Uniform(-1e3, 1e3)};
+    in.velocity = {rng.Uniform(-0.5, 2.0), rng.Uniform(-3.0, 3.0)};
+    for (int k = rng.UniformInt(0, 3) == 0 ? 0 : static_cast<int>(rng.UniformInt(1, 50)); k > 0;
+         --k) {
+      in.global_path.push_back({rng.Uniform(-10, 10), rng.Uniform(-10, 10)});
+    }
+    in.max_speed = rng.Uniform(0.0, 2.0);
+    in.state = std::string(static_cast<size_t>(rng.UniformInt(0, 40)), 'x');
+    ToPlanRequest("lfh-1.0", in, &request);
+    EXPECT_EQ(request.policy(), "lfh-1.0");
+    absl::StatusOr<planning::PlanInput> back = ToPlanInput(request);
+    ASSERT_TRUE(back.ok()) << back.status();
+    const geometry::LidarSpec& a = in.scan.layout;
+    const geometry::LidarSpec& b = back->scan.layout;
+    EXPECT_EQ(b.beams, a.beams);
+    EXPECT_EQ(b.angle_min, static_cast<float>(a.angle_min));
+    EXPECT_EQ(b.angle_increment, static_cast<float>(a.angle_increment));
+    EXPECT_EQ(b.range_min, static_cast<float>(a.range_min));
+    EXPECT_EQ(b.range_max, static_cast<float>(a.range_max));
+    EXPECT_EQ(b.mount.x, a.mount.x);
+    EXPECT_EQ(b.mount.y, a.mount.y);
+    EXPECT_EQ(b.mount.yaw, a.mount.yaw);
+    EXPECT_EQ(back->scan.ranges, in.scan.ranges);
+    EXPECT_EQ(back->goal.x, in.goal.x);
+    EXPECT_EQ(back->goal.y, in.goal.y);
+    EXPECT_EQ(back->velocity.v, in.velocity.v);
+    EXPECT_EQ(back->velocity.w, in.velocity.w);
+    ASSERT_EQ(back->global_path.size(), in.global_path.size());
+    for (size_t k = 0; k < in.global_path.size(); ++k) {
+      EXPECT_EQ(back->global_path[k].x, in.global_path[k].x);
+      EXPECT_EQ(back->global_path[k].y, in.global_path[k].y);
+    }
+    EXPECT_EQ(back->max_speed, in.max_speed);
+    EXPECT_EQ(back->state, in.state);
+  }
 }
 
 TEST(PlanRequestTest, OdomFrameGoalAndPathAreTransformedIntoTheRobotFrame) {
