@@ -180,6 +180,7 @@ mirage_test(bridge_config_test bridge/bridge_config_test.cc DEPS mirage::bridge_
 # The control loop against a scripted robot and link (its statistics in constant memory), and
 # its latency histogram.
 mirage_test(control_loop_test bridge/control_loop_test.cc DEPS mirage::bridge_core)
+mirage_test(control_loop_cycle_test bridge/control_loop_cycle_test.cc DEPS mirage::bridge_core)
 mirage_test(latency_histogram_test bridge/latency_histogram_test.cc DEPS mirage::bridge_core)
 mirage_test(bridge_end_to_end_test bridge/bridge_end_to_end_test.cc
             DEPS mirage::bridge_core mirage::bridge_link mirage::bridge_sim mirage::eval
