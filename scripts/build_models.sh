@@ -10,15 +10,8 @@ OUT="${2:-models}"
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 
-# MIRAGE_BIN=path/to/mirage uses a binary already built (a ci or release build) instead.
-if [ -n "${MIRAGE_BIN:-}" ]; then
-  MIRAGE="$(realpath "$MIRAGE_BIN")"
-else
-  scripts/install_deps.sh
-  cmake --preset release >/dev/null
-  cmake --build --preset release --target mirage
-  MIRAGE="$PWD/build/release/client/mirage"
-fi
+# The mirage CLI: MIRAGE_BIN=path/to/mirage reuses a build, else the release preset's.
+source scripts/mirage_cli.sh
 mkdir -p "$OUT"
 
 total_start=$(date +%s)

@@ -112,11 +112,11 @@ int RunBench(const BenchOptions& o) {
   std::vector<double>& all = result.latency_us;
   const std::map<grpc::StatusCode, int64_t>& codes = result.codes;
   const double total_s = result.total_s;
-  std::sort(all.begin(), all.end());
   int64_t count = result.not_serving;
   for (const auto& [c, n] : codes) count += n;
-  const double max_us = all.empty() ? 0.0 : all.back();
-  const double min_us = all.empty() ? 0.0 : all.front();
+  const auto [lo, hi] = std::minmax_element(all.begin(), all.end());
+  const double min_us = all.empty() ? 0.0 : *lo;
+  const double max_us = all.empty() ? 0.0 : *hi;
   auto pct = [&all](double p) { return common::Percentile(&all, p); };
   double mean = 0.0;
   for (double v : all) mean += v;

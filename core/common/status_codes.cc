@@ -15,8 +15,7 @@ absl::string_view StatusCodeName(int code) {
     }
     return n;
   }();
-  const int known = code >= 0 && code < kStatusCodeCount ? code : 2;  // 2: UNKNOWN
-  return names[static_cast<size_t>(known)];
+  return names[static_cast<size_t>(NormalisedStatusCode(code))];
 }
 
 }  // namespace mirage::common

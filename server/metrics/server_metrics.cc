@@ -6,13 +6,6 @@
 #include "core/common/status_codes.h"
 
 namespace mirage::server::metrics {
-namespace {
-
-int NormalisedCode(int code) {
-  return code >= 0 && code < common::kStatusCodeCount ? code : 2;  // 2: UNKNOWN
-}
-
-}  // namespace
 
 std::vector<double> ServerMetrics::LatencyBuckets() { return DecadeBuckets(-5, 0); }
 
@@ -55,7 +48,7 @@ ServerMetrics::RequestSeries::RequestSeries(CounterFamily* requests, Histogram* 
       policy_(std::move(policy)) {}
 
 void ServerMetrics::RequestSeries::Record(int code, double seconds) {
-  const size_t index = static_cast<size_t>(NormalisedCode(code));
+  const size_t index = static_cast<size_t>(common::NormalisedStatusCode(code));
   Counter* counter = by_code_[index].load(std::memory_order_acquire);
   if (counter == nullptr) {
     // Two threads may both look it up; the family returns the same child to both.

@@ -1,19 +1,15 @@
 #ifndef MIRAGE_TESTS_SUPPORT_BARN_DIR_H_
 #define MIRAGE_TESTS_SUPPORT_BARN_DIR_H_
 
-#include <cstdlib>
 #include <string>
+
+#include "core/sim/barn_paths.h"
 
 namespace mirage::testing {
 
-// The BARN folder the tests read (worlds/, containment_walls.txt): $MIRAGE_BARN_DIR when set,
-// else the repository's data/barn.
-inline std::string BarnDir() {
-  if (const char* env = std::getenv("MIRAGE_BARN_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return std::string(MIRAGE_SOURCE_DIR) + "/data/barn";
-}
+// The BARN folder the tests read: sim::DefaultBarnDir(), the one resolver ($MIRAGE_BARN_DIR when
+// set, else the repository's data/barn: tests run in the build tree, which has none).
+inline std::string BarnDir() { return sim::DefaultBarnDir(); }
 
 }  // namespace mirage::testing
 
