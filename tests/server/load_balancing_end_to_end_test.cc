@@ -82,14 +82,25 @@ TEST_F(LoadBalancingEndToEndTest, RoundRobinSpreadsCallsOverEveryAddress) {
   client::ChannelOptions options;
   options.target = both_;
   ASSERT_EQ(options.load_balancing, "round_robin");  // the default
-  ASSERT_EQ(Call(options), kCalls);
-  const int a = Answered(0);
-  const int b = Answered(1);
+  absl::StatusOr<client::PlannerClient> client = client::PlannerClient::Connect(options);
+  ASSERT_TRUE(client.ok()) << client.status();
+  // Round robin picks among the connections that are ready; until the second one is, every
+  // call goes to the first (on a loaded 2-core machine that can be dozens of calls). So call
+  // until both servers have answered, then count.
+  int warm_up = 0;
+  while (Answered(0) == 0 || Answered(1) == 0) {
+    ASSERT_LT(warm_up++, 2000) << "the second address never became ready";
+    ASSERT_TRUE(client->Plan(Request(), 5.0).ok());
+  }
+  const int a0 = Answered(0);
+  const int b0 = Answered(1);
+  for (int i = 0; i < kCalls; ++i) ASSERT_TRUE(client->Plan(Request(), 5.0).ok()) << i;
+  const int a = Answered(0) - a0;
+  const int b = Answered(1) - b0;
   EXPECT_EQ(a + b, kCalls);
-  // Round robin alternates once both connections are ready; the first calls may all go to the
-  // one that connected first.
-  EXPECT_GE(a, kCalls / 4) << a << " / " << b;
-  EXPECT_GE(b, kCalls / 4) << a << " / " << b;
+  // With both ready, the picks alternate: each address gets half.
+  EXPECT_EQ(a, kCalls / 2) << a << " / " << b;
+  EXPECT_EQ(b, kCalls / 2) << a << " / " << b;
 }
 
 TEST_F(LoadBalancingEndToEndTest, PickFirstSendsEveryCallToOneAddress) {
