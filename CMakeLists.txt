@@ -62,7 +62,7 @@ add_subdirectory(proto)
 add_subdirectory(logging)
 add_subdirectory(server)
 add_subdirectory(client)
-add_subdirectory(bridge)
+add_subdirectory(robot_bridge)
 
 if(MIRAGE_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)

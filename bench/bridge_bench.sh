@@ -25,7 +25,7 @@ for policy in lfh-1.0 hlsd-1.0; do
     cycles=0; ok=0; total=0; p50s=(); p99s=()
     start=$(date +%s.%N)
     for w in $WORLDS; do
-      out="$("$BUILD/bridge/mirage-bridge" --world "$w" -p "$policy" $flag -s "127.0.0.1:$PORT" \
+      out="$("$BUILD/robot_bridge/mirage-bridge" --world "$w" -p "$policy" $flag -s "127.0.0.1:$PORT" \
         --log-level warn || true)"
       total=$((total + 1))
       echo "$out" | grep "reached the goal" >/dev/null && ok=$((ok + 1))

@@ -43,7 +43,7 @@ COPY proto/ proto/
 COPY logging/ logging/
 COPY server/ server/
 COPY client/ client/
-COPY bridge/ bridge/
+COPY robot_bridge/ robot_bridge/
 
 ARG MIRAGE_ARCH=x86-64-v3
 ARG MIRAGE_WERROR=OFF
@@ -69,7 +69,7 @@ RUN --mount=type=cache,target=/root/.cache/ccache \
       -DMIRAGE_BUILD_FUZZERS=OFF \
  && cmake --build build/image -j "${JOBS}" --target mirage-server mirage-bridge mirage \
  && mkdir -p /out \
- && cp build/image/server/mirage-server build/image/bridge/mirage-bridge build/image/client/mirage /out/ \
+ && cp build/image/server/mirage-server build/image/robot_bridge/mirage-bridge build/image/client/mirage /out/ \
  && strip --strip-unneeded /out/* \
  && (ccache --show-stats || true) \
  && rm -rf build/image

@@ -9,10 +9,10 @@ set(plan_request_DEPS mirage::server_lib)
 set(hallucinate_request_DEPS mirage::server_lib)
 set(model_file_DEPS mirage::proto_convert mirage::planning)
 set(data_file_DEPS mirage::data)
-set(config_DEPS mirage::server_lib mirage::bridge_core)
+set(config_DEPS mirage::server_lib mirage::robot_bridge_core)
 
 add_executable(mirage-fuzz-seeds make_seeds.cc)
-target_link_libraries(mirage-fuzz-seeds PRIVATE mirage::bridge_core mirage::bridge_sim
+target_link_libraries(mirage-fuzz-seeds PRIVATE mirage::robot_bridge_core mirage::robot_bridge_sim
                                                 mirage::server_lib mirage::hallucination)
 target_compile_definitions(mirage-fuzz-seeds PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mirage_set_warnings(mirage-fuzz-seeds)

@@ -7,10 +7,10 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/string_view.h"
-#include "bridge/bridge_config.h"
 #include "fuzz/fuzz_check.h"
 #include "proto/convert/pipeline_config.h"
 #include "proto/convert/planner_config.h"
+#include "robot_bridge/bridge_config.h"
 #include "server/server_config.h"
 
 namespace {
@@ -43,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
     }
     case 1: {
-      auto s = mirage::bridge::ParseBridgeConfig(text, kName);
+      auto s = mirage::robot_bridge::ParseBridgeConfig(text, kName);
       if (!Refused(s)) CheckValid(s->Validate(), "bridge");
       break;
     }

@@ -18,9 +18,6 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "bridge/control_loop.h"
-#include "bridge/planner_link.h"
-#include "bridge/sim_robot.h"
 #include "core/common/atomic_file.h"
 #include "core/data/container_file.h"
 #include "core/data/exploration.h"
@@ -30,6 +27,9 @@
 #include "fuzz/fuzz_models.h"
 #include "proto/convert/model_file.h"
 #include "proto/convert/plan_request.h"
+#include "robot_bridge/control_loop.h"
+#include "robot_bridge/planner_link.h"
+#include "robot_bridge/sim_robot.h"
 #include "server/policy_registry.h"
 #include "spdlog/spdlog.h"
 
@@ -43,7 +43,7 @@ void Write(const fs::path& path, const std::string& bytes) {
 }
 
 // The bridge's link, answered in process by the server's planners, keeping what it was sent.
-class RecordingLink final : public bridge::PlannerLink {
+class RecordingLink final : public robot_bridge::PlannerLink {
  public:
   explicit RecordingLink(const server::PolicyRegistry* registry) : registry_(registry) {}
   absl::StatusOr<v1::PlanResponse> Plan(const v1::PlanRequest& request,
@@ -61,7 +61,7 @@ class RecordingLink final : public bridge::PlannerLink {
   }
   int WaitForConnected(std::chrono::steady_clock::time_point) override { return 1; }
   std::string last_server() const override { return "in-process"; }
-  bridge::PlannerLinkStats stats() const override { return {}; }
+  robot_bridge::PlannerLinkStats stats() const override { return {}; }
 
   std::vector<v1::PlanRequest> sent;
 
@@ -101,12 +101,12 @@ int Run(const fs::path& out, const std::string& world, const std::string& walls)
   // PlanRequests from the bridge's own control loop, and the drive's trajectory.
   v1::Trajectory trajectory;
   for (const std::string policy : {"lfh-1.0", "hlsd-1.0", "hlsd-1.0-safety", "dwa"}) {
-    auto robot = bridge::SimRobot::FromWorldFile(world, walls, {});
+    auto robot = robot_bridge::SimRobot::FromWorldFile(world, walls, {});
     if (!robot.ok()) return std::fprintf(stderr, "%s\n", robot.status().ToString().c_str()), 1;
     RecordingLink link(registry->get());
-    bridge::ControlLoopConfig config;
+    robot_bridge::ControlLoopConfig config;
     config.policy = policy;
-    bridge::ControlLoop loop(config, robot->get(), &link);
+    robot_bridge::ControlLoop loop(config, robot->get(), &link);
     for (int cycle = 0; cycle < 200 && !(*robot)->Finished(); ++cycle) {
       loop.RunCycle();
       if (policy == "lfh-1.0" && cycle < 120) {

@@ -57,7 +57,7 @@ if [ ${#SERVERS[@]} -eq 0 ]; then
 fi
 NAME="$(printf 'world_%03d' "$WORLD" 2>/dev/null || echo "$WORLD")"
 set +e
-"$BUILD/bridge/mirage-bridge" --robot sim --world "$WORLD" --policy "$POLICY" \
+"$BUILD/robot_bridge/mirage-bridge" --robot sim --world "$WORLD" --policy "$POLICY" \
   --server "$(IFS=,; echo "${SERVERS[*]}")" "${EXTRA[@]}" --log-level warn \
   --trajectory "$OUT/$NAME.$POLICY.csv" --picture "$OUT/$NAME.$POLICY.png"
 status=$?

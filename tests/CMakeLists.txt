@@ -124,7 +124,7 @@ endforeach()
 # The bounds on PlanStream sessions (server-wide and per connection), and the bridge's link
 # moving to another replica when one is full.
 mirage_test(stream_limits_end_to_end_test server/stream_limits_end_to_end_test.cc
-            DEPS mirage::grpc_api mirage::bridge_link)
+            DEPS mirage::grpc_api mirage::robot_bridge_link)
 target_compile_definitions(stream_limits_end_to_end_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(stream_limits_end_to_end_test mirage-server)
@@ -176,38 +176,41 @@ add_test(NAME raw_deadline
 set_tests_properties(raw_deadline PROPERTIES TIMEOUT 120)
 
 # The robot bridge.
-mirage_test(bridge_config_test bridge/bridge_config_test.cc DEPS mirage::bridge_core)
+mirage_test(bridge_config_test robot_bridge/bridge_config_test.cc DEPS mirage::robot_bridge_core)
 # The control loop against a scripted robot and link (its statistics in constant memory), and
 # its latency histogram.
-mirage_test(control_loop_test bridge/control_loop_test.cc DEPS mirage::bridge_core)
-mirage_test(control_loop_cycle_test bridge/control_loop_cycle_test.cc DEPS mirage::bridge_core)
-mirage_test(latency_histogram_test bridge/latency_histogram_test.cc DEPS mirage::bridge_core)
-mirage_test(bridge_end_to_end_test bridge/bridge_end_to_end_test.cc
-            DEPS mirage::bridge_core mirage::bridge_link mirage::bridge_sim mirage::eval
-                 mirage::planning mirage::proto_convert)
+mirage_test(control_loop_test robot_bridge/control_loop_test.cc DEPS mirage::robot_bridge_core)
+mirage_test(control_loop_cycle_test robot_bridge/control_loop_cycle_test.cc
+            DEPS mirage::robot_bridge_core)
+mirage_test(latency_histogram_test robot_bridge/latency_histogram_test.cc
+            DEPS mirage::robot_bridge_core)
+mirage_test(bridge_end_to_end_test robot_bridge/bridge_end_to_end_test.cc
+            DEPS mirage::robot_bridge_core mirage::robot_bridge_link mirage::robot_bridge_sim
+                 mirage::eval mirage::planning mirage::proto_convert)
 target_compile_definitions(bridge_end_to_end_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(bridge_end_to_end_test mirage-server)
 add_test(NAME bridge_cli
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge_cli_test.sh $<TARGET_FILE:mirage-bridge>
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_bridge/bridge_cli_test.sh
+                 $<TARGET_FILE:mirage-bridge>
                  $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models
                  ${PROJECT_SOURCE_DIR}/data/barn)
 set_tests_properties(bridge_cli PROPERTIES TIMEOUT 300)
-mirage_test(planner_link_test bridge/planner_link_test.cc
-            DEPS mirage::bridge_link mirage::proto_convert)
+mirage_test(planner_link_test robot_bridge/planner_link_test.cc
+            DEPS mirage::robot_bridge_link mirage::proto_convert)
 target_compile_definitions(planner_link_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(planner_link_test mirage-server)
-mirage_test(sim_robot_test bridge/sim_robot_test.cc DEPS mirage::bridge_sim mirage::dwa)
+mirage_test(sim_robot_test robot_bridge/sim_robot_test.cc DEPS mirage::robot_bridge_sim mirage::dwa)
 
-# The robot bridge, ROS (built when bridge/ros is: MIRAGE_WITH_ROS): the message conversions,
+# The robot bridge, ROS (built when robot_bridge/ros is: MIRAGE_WITH_ROS): the message conversions,
 # then against a real roscore (ros_robot_test.sh starts it) RosRobot with in-process peers and
 # mirage-ros-sim driven through a RosRobot; those two binaries only run under the script.
-if(TARGET mirage::bridge_ros)
-  mirage_test(ros_convert_test bridge/ros_convert_test.cc DEPS mirage::bridge_ros)
+if(TARGET mirage::robot_bridge_ros)
+  mirage_test(ros_convert_test robot_bridge/ros_convert_test.cc DEPS mirage::robot_bridge_ros)
   foreach(t ros_robot_test ros_sim_test)
-    add_executable(${t} bridge/${t}.cc)
-    target_link_libraries(${t} PRIVATE mirage::bridge_ros mirage::test_support GTest::gtest_main)
+    add_executable(${t} robot_bridge/${t}.cc)
+    target_link_libraries(${t} PRIVATE mirage::robot_bridge_ros mirage::test_support GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             MIRAGE_ROS_SIM_BINARY="$<TARGET_FILE:mirage-ros-sim>")
     mirage_set_warnings(${t})
@@ -217,13 +220,13 @@ if(TARGET mirage::bridge_ros)
   endif()
   add_dependencies(ros_sim_test mirage-ros-sim)
   add_test(NAME ros_robot
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros_robot_test.sh
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_bridge/ros_robot_test.sh
                    $<TARGET_FILE:ros_robot_test> $<TARGET_FILE:ros_sim_test>
                    $<TARGET_FILE:mirage-ros-sim> ${PROJECT_SOURCE_DIR}/data/barn)
   set_tests_properties(ros_robot PROPERTIES TIMEOUT 120)
   # The whole loop over ROS: roscore, mirage-server, mirage-bridge --robot ros, mirage-ros-sim.
   add_test(NAME ros_bridge
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros_bridge_test.sh
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_bridge/ros_bridge_test.sh
                    $<TARGET_FILE:mirage-bridge> $<TARGET_FILE:mirage-ros-sim>
                    $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models
                    ${PROJECT_SOURCE_DIR}/data/barn)

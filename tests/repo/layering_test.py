@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """The layers keep their shape (docs/architecture.md): fails when
 
-  - core/ includes proto/, server/, client/, bridge/, logging/, generated protobuf or gRPC
+  - core/ includes proto/, server/, client/, robot_bridge/, logging/, generated protobuf or gRPC
     code (core has no transport and no service schemas);
-  - proto/ or logging/ include server/, client/ or bridge/ (they sit below all three);
-  - client/ includes server/ or bridge/; server/ includes client/ or bridge/; bridge/
-    includes server/ (each talks to the others only through the libraries below them).
+  - proto/ or logging/ include server/, client/ or robot_bridge/ (they sit below all three);
+  - client/ includes server/ or robot_bridge/; server/ includes client/ or robot_bridge/;
+    robot_bridge/ includes server/ (each talks to the others only through the libraries below them).
 Usage: layering_test.py REPOSITORY_ROOT
 """
 import os
@@ -16,12 +16,12 @@ ROOT = os.path.realpath(sys.argv[1] if len(sys.argv) > 1 else ".")
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')
 GENERATED = re.compile(r"\.pb\.h$|^grpc\+\+/|^grpcpp/|^grpc/|^google/protobuf/")
 RULES = {
-    "core": (("proto/", "server/", "client/", "bridge/", "logging/"), True),
-    "proto": (("server/", "client/", "bridge/"), False),
-    "logging": (("server/", "client/", "bridge/", "proto/"), True),
-    "client": (("server/", "bridge/"), False),
-    "server": (("client/", "bridge/"), False),
-    "bridge": (("server/", "client/commands/"), False),
+    "core": (("proto/", "server/", "client/", "robot_bridge/", "logging/"), True),
+    "proto": (("server/", "client/", "robot_bridge/"), False),
+    "logging": (("server/", "client/", "robot_bridge/", "proto/"), True),
+    "client": (("server/", "robot_bridge/"), False),
+    "server": (("client/", "robot_bridge/"), False),
+    "robot_bridge": (("server/", "client/commands/"), False),
 }
 
 

@@ -13,8 +13,8 @@
 #include <thread>
 #include <vector>
 
-#include "bridge/planner_link.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
+#include "robot_bridge/planner_link.h"
 #include "tests/support/open_plan_request.h"
 #include "tests/support/server_process.h"
 #include "tests/support/temp_dir.h"
@@ -175,10 +175,11 @@ TEST_F(StreamLimitsEndToEndTest, TheBridgeOpensItsSessionOnAnotherReplicaWhenOne
   ASSERT_NO_FATAL_FAILURE(Start(&spare, "max_streams: 1"));
   Session holder(Connection(full.target(), 0));
   ASSERT_TRUE(holder.Cycle());
-  bridge::PlannerLinkOptions options;
+  robot_bridge::PlannerLinkOptions options;
   options.servers = {full.target(), spare.target()};
   options.stream = true;
-  absl::StatusOr<std::unique_ptr<bridge::PlannerLink>> link = bridge::PlannerLink::Create(options);
+  absl::StatusOr<std::unique_ptr<robot_bridge::PlannerLink>> link =
+      robot_bridge::PlannerLink::Create(options);
   ASSERT_TRUE(link.ok()) << link.status();
   EXPECT_EQ((*link)->WaitForConnected(std::chrono::steady_clock::now() + seconds(5)), 2);
   for (int k = 0; k < 10; ++k) {
@@ -187,7 +188,7 @@ TEST_F(StreamLimitsEndToEndTest, TheBridgeOpensItsSessionOnAnotherReplicaWhenOne
     ASSERT_TRUE(r.ok()) << "cycle " << k << ": " << r.status();
     EXPECT_EQ((*link)->last_server(), spare.target());
   }
-  const bridge::PlannerLinkStats stats = (*link)->stats();
+  const robot_bridge::PlannerLinkStats stats = (*link)->stats();
   EXPECT_EQ(stats.failed, 0);
   EXPECT_GE(stats.replicas[0].failures, 1) << "the full replica was tried and refused";
   EXPECT_TRUE(holder.Close().ok());

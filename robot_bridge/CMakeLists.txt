@@ -1,0 +1,38 @@
+# The robot bridge (`mirage-bridge`): a robot's sensors and motors <-> the planning servers.
+# Each part adds its library below.
+
+# The control loop (navigation, requests, watchdog, limits, its fixed-memory latency histogram)
+# and the bridge's config file.
+mirage_library(robot_bridge_core
+  SOURCES
+    bridge_config.cc
+    control_loop.cc
+    latency_histogram.cc
+  DEPS mirage::navigation mirage::proto_convert mirage::sim_model mirage::logging
+       mirage::service_client)
+
+# The link to the planning servers: round-robin over replicas, retry, backoff, PlanStream sessions.
+mirage_library(robot_bridge_link
+  SOURCES
+    planner_link.cc
+    replica_set.cc
+    stream_session.cc
+  DEPS mirage::service_client mirage::grpc_api absl::status absl::statusor absl::strings)
+
+# The simulated robot: the built-in 2-D simulator on a BARN world as a RobotBackend.
+mirage_library(robot_bridge_sim
+  SOURCES
+    sim_robot.cc
+  DEPS mirage::sim mirage::planner_api absl::status absl::statusor absl::strings Threads::Threads)
+
+# The ROS 1 robot backend and mirage-ros-sim, when ROS is found (MIRAGE_WITH_ROS).
+add_subdirectory(ros)
+
+# mirage-bridge: the simulated robot always, ROS 1 when it was built.
+add_executable(mirage-bridge bridge_main.cc)
+target_link_libraries(mirage-bridge PRIVATE mirage::robot_bridge_core mirage::robot_bridge_link
+                                            mirage::robot_bridge_sim mirage::render CLI11::CLI11)
+if(TARGET mirage_robot_bridge_ros)
+  target_link_libraries(mirage-bridge PRIVATE mirage::robot_bridge_ros)
+endif()
+mirage_set_warnings(mirage-bridge)

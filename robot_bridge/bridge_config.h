@@ -1,0 +1,56 @@
+#ifndef MIRAGE_ROBOT_BRIDGE_BRIDGE_CONFIG_H_
+#define MIRAGE_ROBOT_BRIDGE_BRIDGE_CONFIG_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "core/geometry/pose.h"
+#include "proto/convert/sim_model.h"
+#include "robot_bridge/control_loop.h"
+#include "robot_bridge/planner_link.h"
+
+namespace mirage::robot_bridge {
+
+// Everything `mirage-bridge` is configured with (mirage.config.v1.BridgeConfig), defaults
+// filled in; config/bridge.textproto lists every field with its default.
+struct BridgeSettings {
+  ControlLoopConfig loop;
+  PlannerLinkOptions link;  // servers default to {"127.0.0.1:50051"}
+
+  struct Sim {
+    std::string world;  // a world file or number; empty: world 1 of data/barn
+    std::string walls;  // empty: WORLD's folder/../containment_walls.txt
+    bool real_time = false;
+    uint64_t seed = 1;
+    proto_convert::SimModelOptions model;  // robot model, outline, physics config
+  } sim;
+
+  struct Ros {
+    std::string scan_topic = "scan";
+    std::string odom_topic = "odom";
+    std::string goal_topic = "move_base_simple/goal";
+    std::string cmd_vel_topic = "cmd_vel";
+    std::string goal_reached_topic = "goal_reached";
+    std::string odom_frame = "odom";
+    geometry::Pose2 laser_mount;
+  } ros;
+
+  std::string log_level = "info";
+  bool log_json = false;
+
+  BridgeSettings();
+  // InvalidArgument naming the field.
+  absl::Status Validate() const;
+};
+
+// Parses text-proto (mirage.config.v1.BridgeConfig) over the defaults. Unknown fields, syntax
+// errors and invalid values are InvalidArgument naming 'name' and the line or field.
+absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::string_view name);
+
+// Reads and parses a bridge config file; an empty path gives the defaults.
+absl::StatusOr<BridgeSettings> LoadBridgeConfig(const std::string& path);
+
+}  // namespace mirage::robot_bridge
+
+#endif  // MIRAGE_ROBOT_BRIDGE_BRIDGE_CONFIG_H_

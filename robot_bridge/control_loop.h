@@ -1,0 +1,135 @@
+#ifndef MIRAGE_ROBOT_BRIDGE_CONTROL_LOOP_H_
+#define MIRAGE_ROBOT_BRIDGE_CONTROL_LOOP_H_
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "absl/status/status.h"
+#include "core/navigation/navigator.h"
+#include "core/planning/planner.h"
+#include "core/robot/unicycle.h"
+#include "mirage/v1/planner_service.pb.h"
+#include "robot_bridge/latency_histogram.h"
+#include "robot_bridge/planner_link.h"
+#include "robot_bridge/robot_backend.h"
+
+namespace mirage::robot_bridge {
+
+struct ControlLoopConfig {
+  double rate_hz = 20.0;  // control cycles per second
+  std::string policy = "lfh-1.0";
+  // Each request must be answered within this fraction of the control period, so a late
+  // answer never drives the robot on an old scan (a stop instead).
+  double deadline_fraction = 0.8;
+  // > 0: each request's deadline (seconds) instead. For a simulated robot that waits for its
+  // commands, so that an evaluation through the servers does not depend on the machine's load.
+  double request_timeout_s = 0.0;
+  // The deadline of each request, seconds.
+  double request_deadline_s() const {
+    return request_timeout_s > 0.0 ? request_timeout_s : period() * deadline_fraction;
+  }
+  // A scan or odometry older than this stops the robot (seconds on the robot's clock). With the
+  // defaults a sensor that goes quiet stops the robot within 150 ms + one period = 200 ms.
+  double scan_timeout_s = 0.15;
+  double odom_timeout_s = 0.15;
+  // Bridge-side bounds: commands are clamped into the velocity bounds, and each component may
+  // move from the measured velocity by at most accel * period (what the base can reach in one
+  // cycle). A safety stop (below) is a zero command at once, not ramped.
+  robot::Limits limits;
+  navigation::NavigatorConfig navigator;
+  bool global_path = true;  // send the navigator's path with each request
+  double max_speed = 0.0;   // PlanRequest.max_speed (0: the policy's own)
+
+  double period() const { return 1.0 / rate_hz; }
+  absl::Status Validate() const;
+};
+
+// Why a cycle's command is what it is.
+enum class CycleState {
+  kDriving,         // the server's command (within the bridge's limits)
+  kWaitingForGoal,  // no goal yet: zero
+  kGoalReached,     // within the goal tolerance: zero, reported once
+  kStopped,         // safety stop: zero (see CycleReport::reason)
+};
+
+const char* CycleStateName(CycleState state);
+
+struct CycleReport {
+  int64_t cycle = 0;
+  double t = 0.0;       // robot clock at the cycle's start
+  double wall_s = 0.0;  // steady clock, seconds since the loop started
+  CycleState state = CycleState::kWaitingForGoal;
+  std::string reason;    // for kStopped: what failed ("scan stale 0.21 s", "server: ...")
+  robot::Twist command;  // what was sent
+  v1::Mode mode = v1::MODE_UNSPECIFIED;  // the server's mode when driving
+  double request_ms = 0.0;               // round trip of the request (0 when none was sent)
+  std::string server;                    // the replica that answered
+};
+
+struct LoopStats {
+  int64_t cycles = 0;
+  int64_t driving = 0;
+  int64_t stopped = 0;      // cycles with a safety stop
+  int64_t stop_events = 0;  // times the loop went from not stopped to stopped
+  int64_t request_errors = 0;
+  int64_t overruns = 0;  // cycles that started late by more than a period
+  bool goal_reached = false;
+  std::string first_stop_reason;
+};
+
+// The bridge's control loop: every period, the latest scan + odometry + goal -> robot-side
+// navigation (rolling map, global path, goal and progress checks) -> PlanRequest -> one of the
+// planning servers -> limits -> the robot's motors. A safety watchdog commands zero velocity
+// whenever the scan or odometry is stale, the server errors, times out or disappears, or the
+// answer is not a finite command, says why in the log on each change, and resumes on its own
+// when things recover. The planner state bytes travel from each answer into the next request
+// (cleared after a failed cycle, as the evaluation does).
+class ControlLoop {
+ public:
+  using Observer = std::function<void(const CycleReport&)>;
+
+  // 'robot' and 'link' must outlive the loop. 'config' must be valid.
+  ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link);
+
+  // One cycle at the robot's current time; its report.
+  const CycleReport& RunCycle();
+  // Cycles at the configured rate until the robot finishes, 'stop' turns true, or the robot's
+  // clock fails (its status; OK otherwise). 'observer' sees every cycle's report.
+  absl::Status Run(const std::atomic<bool>& stop, const Observer& observer = nullptr);
+
+  const LoopStats& stats() const { return stats_; }
+  // The 'p'-th percentile (nearest rank, p in (0, 100]) of the answered requests' round trips,
+  // milliseconds; 0 before any. An estimate within 1 % from 1 us to 60 s (LatencyHistogram).
+  double RequestMsPercentile(double p) const { return request_ms_.Percentile(p); }
+  // The answered requests' round trips (ms) since the loop started: count, min, max, mean,
+  // percentiles, in constant memory however long the loop runs.
+  const LatencyHistogram& request_ms() const { return request_ms_; }
+
+ private:
+  // Zero command with 'state' (and 'reason' when stopped).
+  void Halt(CycleState state, const std::string& reason);
+  void BuildRequest(const ScanReading& scan, const OdometryReading& odom,
+                    const navigation::NavigationStatus& nav, geometry::Vec2 goal);
+
+  ControlLoopConfig config_;
+  RobotBackend* robot_;
+  PlannerLink* link_;
+  navigation::Navigator navigator_;
+  uint64_t goal_sequence_ = 0;
+  bool goal_reported_ = false;
+  planning::PlanInput input_;  // reused every cycle
+  v1::PlanRequest request_;    // reused every cycle
+  std::string state_;          // planner_state from the last answer
+  CycleReport report_;
+  LoopStats stats_;
+  bool stopped_ = false;     // the last cycle was a safety stop
+  std::string last_reason_;  // logged on change only
+  double start_wall_ = 0.0;
+  LatencyHistogram request_ms_;  // answered requests' round trips
+};
+
+}  // namespace mirage::robot_bridge
+
+#endif  // MIRAGE_ROBOT_BRIDGE_CONTROL_LOOP_H_

@@ -1,0 +1,62 @@
+#ifndef MIRAGE_ROBOT_BRIDGE_ROS_ROS_CONVERT_H_
+#define MIRAGE_ROBOT_BRIDGE_ROS_ROS_CONVERT_H_
+
+// Conversions between ROS 1 messages and Mirage's core types, for the ROS robot backend and the
+// ROS-side simulator. Pure functions: no node, no master. Namespace mirage::robot_bridge (not
+// mirage::robot_bridge::ros, which would hide ::ros inside the bridge).
+
+#include <string>
+#include <vector>
+
+#include <geometry_msgs/Quaternion.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/LaserScan.h>
+
+#include "absl/status/status.h"
+#include "core/geometry/lidar_spec.h"
+#include "core/geometry/pose.h"
+#include "core/planning/planner.h"
+#include "core/robot/unicycle.h"
+
+namespace mirage::robot_bridge {
+
+// The scan of a sensor_msgs/LaserScan, with 'mount' (the laser's pose in the base frame) as
+// the layout's mount. Beams = ranges.size(); beam i is at angle_min + i * angle_increment, as
+// the message defines it, in double precision:
+// - when angle_max agrees with that (to 1e-5 rad: float32 rounding), the increment is
+//   (angle_max - angle_min) / (beams - 1), so both ends are the message's own angles, and a
+//   full circle that float rounding pushed past 2 pi by less than 1e-5 rad is trimmed to 2 pi;
+// - otherwise (a driver whose angle_max means something else) the message's increment is kept.
+// A clockwise scan (negative increment) is reversed into counter-clockwise order.
+// Ranges follow REP 117: NaN (an invalid reading) and negative values become +inf (no return),
+// -inf ("too close to measure") becomes range_min (an obstacle as close as the sensor sees);
+// +inf and values outside [range_min, range_max] are kept (the Scan conventions apply).
+// InvalidArgument for no ranges, non-finite angles or limits, a zero increment with several
+// beams, or a layout LidarSpec::Validate refuses. 'out->ranges' keeps its allocation.
+absl::Status ScanFromMessage(const sensor_msgs::LaserScan& msg, const geometry::Pose2& mount,
+                             planning::Scan* out);
+
+// 'ranges' (metres, +inf for no return) in 'spec's layout as a LaserScan (angle_max =
+// spec.AngleMax(); the mount is not carried: it belongs to tf or the receiver's settings).
+// The header is left to the caller.
+void ScanToMessage(const geometry::LidarSpec& spec, const std::vector<float>& ranges,
+                   sensor_msgs::LaserScan* msg);
+
+// The base's pose in the odometry frame (x, y, yaw of the quaternion) and its velocity (twist
+// in the child frame, the base: linear.x, angular.z) of an Odometry message. InvalidArgument
+// for non-finite values or a zero quaternion.
+absl::Status OdometryFromMessage(const nav_msgs::Odometry& msg, geometry::Pose2* pose,
+                                 robot::Twist* velocity);
+
+// Yaw (rotation about z, radians in (-pi, pi]) of a quaternion; any length but zero.
+double YawFromQuaternion(const geometry_msgs::Quaternion& q);
+// The unit quaternion of a rotation by 'yaw' about z.
+geometry_msgs::Quaternion QuaternionFromYaw(double yaw);
+
+// True when two tf frame ids name the same frame: equal once a leading '/' (tf1 style) is
+// dropped from each.
+bool SameFrame(const std::string& a, const std::string& b);
+
+}  // namespace mirage::robot_bridge
+
+#endif  // MIRAGE_ROBOT_BRIDGE_ROS_ROS_CONVERT_H_

@@ -1,0 +1,132 @@
+// The bridge's config file (mirage.config.v1.BridgeConfig) and its defaults.
+#include "robot_bridge/bridge_config.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <ostream>
+#include <string>
+
+namespace mirage::robot_bridge {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(BridgeConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
+  absl::StatusOr<BridgeSettings> file =
+      LoadBridgeConfig(std::string(MIRAGE_SOURCE_DIR) + "/config/bridge.textproto");
+  ASSERT_TRUE(file.ok()) << file.status();
+  const BridgeSettings d;
+  EXPECT_EQ(file->loop.rate_hz, d.loop.rate_hz);
+  EXPECT_EQ(file->loop.policy, d.loop.policy);
+  EXPECT_EQ(file->loop.deadline_fraction, d.loop.deadline_fraction);
+  EXPECT_EQ(file->loop.request_timeout_s, d.loop.request_timeout_s);
+  EXPECT_EQ(file->loop.scan_timeout_s, d.loop.scan_timeout_s);
+  EXPECT_EQ(file->loop.odom_timeout_s, d.loop.odom_timeout_s);
+  EXPECT_EQ(file->loop.global_path, d.loop.global_path);
+  EXPECT_EQ(file->loop.max_speed, d.loop.max_speed);
+  EXPECT_EQ(file->loop.limits.v_min, d.loop.limits.v_min);
+  EXPECT_EQ(file->loop.limits.v_max, d.loop.limits.v_max);
+  EXPECT_EQ(file->loop.limits.w_max, d.loop.limits.w_max);
+  EXPECT_EQ(file->loop.limits.linear_accel, d.loop.limits.linear_accel);
+  EXPECT_EQ(file->loop.limits.angular_accel, d.loop.limits.angular_accel);
+  EXPECT_EQ(file->loop.navigator.goal_tolerance, d.loop.navigator.goal_tolerance);
+  EXPECT_EQ(file->link.servers, d.link.servers);
+  EXPECT_EQ(file->link.stream, d.link.stream);
+  EXPECT_EQ(file->link.backoff_initial_s, d.link.backoff_initial_s);
+  EXPECT_EQ(file->link.backoff_max_s, d.link.backoff_max_s);
+  EXPECT_EQ(file->link.channel.ca_file, "");
+  EXPECT_EQ(file->sim.world, d.sim.world);
+  EXPECT_EQ(file->sim.real_time, d.sim.real_time);
+  EXPECT_EQ(file->sim.seed, d.sim.seed);
+  EXPECT_EQ(file->ros.scan_topic, d.ros.scan_topic);
+  EXPECT_EQ(file->ros.goal_topic, d.ros.goal_topic);
+  EXPECT_EQ(file->ros.cmd_vel_topic, d.ros.cmd_vel_topic);
+  EXPECT_EQ(file->ros.odom_frame, d.ros.odom_frame);
+  EXPECT_EQ(file->log_level, d.log_level);
+}
+
+TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
+  absl::StatusOr<BridgeSettings> s = ParseBridgeConfig(
+      R"pb(
+        rate_hz: 10
+        policy: "hlsd-1.0-safety"
+        servers {
+          address: "a:1"
+          address: "b:2"
+          stream: true
+          tls_ca_file: "ca.crt"
+          load_balancing: "pick_first"
+          connect_timeout_s: 0
+        }
+        limits { v_max: 1.0 }
+        navigation { goal_tolerance: 0.5 }
+        sim { world: "w.txt" real_time: true seed: 7 }
+        ros { scan_topic: "front/scan" laser_x: 0.12 }
+        log { level: "debug" format: FORMAT_JSON }
+      )pb",
+      "t.textproto");
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->loop.rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(s->loop.period(), 0.1);
+  EXPECT_EQ(s->loop.policy, "hlsd-1.0-safety");
+  EXPECT_EQ(s->link.servers, (std::vector<std::string>{"a:1", "b:2"}));
+  EXPECT_TRUE(s->link.stream);
+  EXPECT_EQ(s->link.channel.ca_file, "ca.crt");
+  EXPECT_EQ(s->link.channel.load_balancing, "pick_first");
+  EXPECT_EQ(s->link.connect_timeout_s, 0.0);
+  EXPECT_EQ(s->loop.limits.v_max, 1.0);
+  EXPECT_EQ(s->loop.limits.w_max, 3.14);  // untouched
+  EXPECT_EQ(s->loop.navigator.goal_tolerance, 0.5);
+  EXPECT_EQ(s->sim.world, "w.txt");
+  EXPECT_TRUE(s->sim.real_time);
+  EXPECT_EQ(s->sim.seed, 7u);
+  EXPECT_EQ(s->ros.scan_topic, "front/scan");
+  EXPECT_EQ(s->ros.laser_mount.x, 0.12);
+  EXPECT_EQ(s->log_level, "debug");
+  EXPECT_TRUE(s->log_json);
+}
+
+struct BadConfig {
+  const char* text;
+  const char* message;
+};
+
+void PrintTo(const BadConfig& c, std::ostream* os) {
+  for (const char* p = c.message; *p != 0; ++p) *os << (*p == ' ' || *p == ':' ? '_' : *p);
+}
+
+class BadBridgeConfigTest : public ::testing::TestWithParam<BadConfig> {};
+
+TEST_P(BadBridgeConfigTest, IsRejectedNamingTheFileAndTheProblem) {
+  absl::StatusOr<BridgeSettings> s = ParseBridgeConfig(GetParam().text, "bad.textproto");
+  ASSERT_FALSE(s.ok()) << GetParam().text;
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.status().message()), HasSubstr("bad.textproto"));
+  EXPECT_THAT(std::string(s.status().message()), HasSubstr(GetParam().message));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadBridgeConfigTest,
+    ::testing::Values(BadConfig{"rate: 20", "rate"}, BadConfig{"rate_hz: 0", "rate_hz"},
+                      BadConfig{"rate_hz: nan", "rate_hz"}, BadConfig{"policy: \"\"", "policy"},
+                      BadConfig{"deadline_fraction: 1.5", "deadline_fraction"},
+                      BadConfig{"request_timeout_s: -1", "request_timeout_s"},
+                      BadConfig{"request_timeout_s: nan", "request_timeout_s"},
+                      BadConfig{"scan_timeout_s: 0", "scan_timeout_s"},
+                      BadConfig{"odom_timeout_s: -1", "odom_timeout_s"},
+                      BadConfig{"max_speed: -1", "max_speed"},
+                      BadConfig{"limits { v_min: 1 }", "limits"},
+                      BadConfig{"servers { address: \"nohost\" }", "host:port"},
+                      BadConfig{"servers { backoff_initial_s: 0 }", "backoff"},
+                      BadConfig{"servers { tls_cert_file: \"a\" }", "go together"},
+                      BadConfig{"servers { load_balancing: \"grpclb\" }", "round_robin"},
+                      BadConfig{"servers { connect_timeout_s: -1 }", "connect_timeout_s"},
+                      BadConfig{"servers { connect_timeout_s: nan }", "connect_timeout_s"},
+                      BadConfig{"navigation { goal_tolerance: -1 }", "navigation"},
+                      BadConfig{"ros { scan_topic: \"\" }", "topic"},
+                      BadConfig{"ros { laser_x: inf }", "mount"},
+                      BadConfig{"log { level: \"loud\" }", "log.level"}));
+
+}  // namespace
+}  // namespace mirage::robot_bridge
