@@ -70,6 +70,7 @@ mirage_library(sim
     sim/episode.cc
     sim/jackal_model.cc
     sim/lidar_simulator.cc
+    sim/link_model.cc
     sim/robot_model.cc
     sim/robot_outline.cc
   DEPS mirage::robot mirage::common)
@@ -126,6 +127,17 @@ mirage_library(planning
     planning/scan_resampler.cc
   DEPS mirage::dwa mirage::navigation mirage::hallucination mirage::nn)
 target_compile_options(mirage_planning PRIVATE -fno-trapping-math)
+
+# Planning across a network (docs/remote_planning.md): the robot's predicted state when a remote
+# command applies, the scan moved there, the command horizon (server side); the robot's
+# schedule of horizons and its round-trip estimate (robot side).
+mirage_library(remote
+  SOURCES
+    remote/command_schedule.cc
+    remote/plan_ahead.cc
+    remote/prediction.cc
+    remote/rtt_estimator.cc
+  DEPS mirage::planner_api)
 
 # Closed-loop evaluation on BARN worlds: a planner, the navigator and the simulator.
 mirage_library(eval

@@ -59,6 +59,7 @@ mirage_test(barn_paths_test core/sim/barn_paths_test.cc DEPS mirage::sim)
 mirage_test(barn_metric_test core/sim/barn_metric_test.cc DEPS mirage::sim)
 mirage_test(robot_outline_test core/sim/robot_outline_test.cc DEPS mirage::sim)
 mirage_test(lidar_simulator_test core/sim/lidar_simulator_test.cc DEPS mirage::sim)
+mirage_test(link_model_test core/sim/link_model_test.cc DEPS mirage::sim)
 mirage_test(episode_test core/sim/episode_test.cc DEPS mirage::sim)
 if(MIRAGE_WITH_PHYSICS)
   mirage_test(physics_robot_test core/sim/physics_robot_test.cc DEPS mirage::physics mirage::sim)
@@ -266,3 +267,9 @@ add_test(NAME no_request_files
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reliability/no_request_files_test.sh
                  $<TARGET_FILE:mirage-server> $<TARGET_FILE:mirage> ${PROJECT_SOURCE_DIR})
 set_tests_properties(no_request_files PROPERTIES TIMEOUT 120)
+
+# Planning across a network: prediction, the moved scan, the horizon, the robot's schedule.
+mirage_test(prediction_test core/remote/prediction_test.cc DEPS mirage::remote mirage::sim)
+mirage_test(plan_ahead_test core/remote/plan_ahead_test.cc DEPS mirage::remote)
+mirage_test(command_schedule_test core/remote/command_schedule_test.cc DEPS mirage::remote)
+mirage_test(rtt_estimator_test core/remote/rtt_estimator_test.cc DEPS mirage::remote)
