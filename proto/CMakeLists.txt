@@ -16,12 +16,13 @@ mirage_library(proto_convert
   SOURCES
     convert/config_text.cc
     convert/hallucinate_request.cc
+    convert/lookahead.cc
     convert/model_file.cc
     convert/physics_config.cc
     convert/pipeline_config.cc
     convert/plan_request.cc
     convert/planner_config.cc
-  DEPS mirage::proto mirage::hallucination mirage::nn mirage::planning mirage::sim)
+  DEPS mirage::proto mirage::hallucination mirage::nn mirage::planning mirage::remote mirage::sim)
 
 # The one mapping between core statuses and gRPC's (server, client and bridge).
 mirage_library(grpc_status SOURCES convert/grpc_status.cc

@@ -92,6 +92,7 @@ mirage_test(planner_config_test proto/planner_config_test.cc DEPS mirage::proto_
 mirage_test(navigation_config_test proto/navigation_config_test.cc DEPS mirage::proto_convert)
 mirage_test(physics_config_test proto/physics_config_test.cc DEPS mirage::proto_convert)
 mirage_test(plan_request_test proto/plan_request_test.cc DEPS mirage::proto_convert)
+mirage_test(lookahead_test proto/lookahead_test.cc DEPS mirage::proto_convert)
 mirage_test(model_file_test proto/model_file_test.cc DEPS mirage::proto_convert)
 mirage_test(shipped_models_test models/shipped_models_test.cc DEPS mirage::proto_convert)
 mirage_test(scene_renderer_test client/scene_renderer_test.cc DEPS mirage::render)
