@@ -130,14 +130,16 @@ target_compile_options(mirage_planning PRIVATE -fno-trapping-math)
 
 # Planning across a network (docs/remote_planning.md): the robot's predicted state when a remote
 # command applies, the scan moved there, the command horizon (server side); the robot's
-# schedule of horizons and its round-trip estimate (robot side).
+# schedule of horizons, its round-trip estimate and its own check of every remote command
+# (robot side).
 mirage_library(remote
   SOURCES
     remote/command_schedule.cc
+    remote/onboard_check.cc
     remote/plan_ahead.cc
     remote/prediction.cc
     remote/rtt_estimator.cc
-  DEPS mirage::planner_api)
+  DEPS mirage::planning)
 
 # Closed-loop evaluation on BARN worlds: a planner, the navigator and the simulator.
 mirage_library(eval

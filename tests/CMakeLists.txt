@@ -274,3 +274,4 @@ mirage_test(prediction_test core/remote/prediction_test.cc DEPS mirage::remote m
 mirage_test(plan_ahead_test core/remote/plan_ahead_test.cc DEPS mirage::remote)
 mirage_test(command_schedule_test core/remote/command_schedule_test.cc DEPS mirage::remote)
 mirage_test(rtt_estimator_test core/remote/rtt_estimator_test.cc DEPS mirage::remote)
+mirage_test(onboard_check_test core/remote/onboard_check_test.cc DEPS mirage::remote)
