@@ -135,6 +135,7 @@ target_compile_options(mirage_planning PRIVATE -fno-trapping-math)
 mirage_library(remote
   SOURCES
     remote/command_schedule.cc
+    remote/horizon_client.cc
     remote/onboard_check.cc
     remote/plan_ahead.cc
     remote/prediction.cc

@@ -5,6 +5,9 @@
 #include <limits>
 
 namespace mirage::remote {
+namespace {
+constexpr double kTimeTolerance = 1e-9;  // seconds
+}  // namespace
 
 bool CommandSchedule::Accept(uint64_t request, double apply_at, double period_s,
                              const std::vector<robot::Twist>& horizon, double now) {
@@ -27,6 +30,9 @@ bool CommandSchedule::Accept(uint64_t request, double apply_at, double period_s,
 }
 
 const CommandSchedule::Segment* CommandSchedule::At(double t, size_t* step) const {
+  // Times a rounding error apart are the same time: a clock that adds up periods reaches a
+  // horizon's start a few ulps early or late.
+  t += kTimeTolerance;
   for (size_t i = segments_.size(); i-- > 0;) {
     const Segment& s = segments_[i];
     if (t < s.start) continue;

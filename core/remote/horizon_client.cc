@@ -1,0 +1,103 @@
+#include "core/remote/horizon_client.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace mirage::remote {
+
+absl::Status HorizonClientConfig::Validate() const {
+  Lookahead bounds;
+  bounds.steps = horizon_steps;
+  bounds.period_s = period_s;
+  if (absl::Status st = ValidateLookahead(bounds); !st.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("HorizonClientConfig: ", st.message()));
+  }
+  if (max_in_flight < 1 || max_in_flight > 64) {
+    return absl::InvalidArgumentError("HorizonClientConfig.max_in_flight must be in [1, 64]");
+  }
+  if (!(initial_rtt_s >= 0.0 && initial_rtt_s <= 10.0) ||
+      !(rtt_deviations >= 0.0 && std::isfinite(rtt_deviations))) {
+    return absl::InvalidArgumentError(
+        "HorizonClientConfig: initial_rtt_s must be in [0, 10] and rtt_deviations finite, >= 0");
+  }
+  if (absl::Status st = check.Validate(); !st.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("HorizonClientConfig.check: ", st.message()));
+  }
+  return absl::OkStatus();
+}
+
+HorizonClient::HorizonClient(const HorizonClientConfig& config)
+    : config_(config), rtt_(config.initial_rtt_s, config.rtt_deviations) {}
+
+Play HorizonClient::PlayAt(double now, const planning::Scan& scan, uint64_t seed) {
+  Play play;
+  schedule_.Forget(now);
+  if (std::optional<robot::Twist> cmd = schedule_.CommandAt(now)) {
+    play.from_horizon = true;
+    play.checked = CheckCommand(config_.check, scan, *cmd, seed);
+    play.cmd = play.checked.cmd;
+  }
+  played_at_ = now;
+  played_ = play.cmd;
+  return play;
+}
+
+bool HorizonClient::CanSend(double now) {
+  const double horizon = HorizonS();
+  pending_.erase(
+      std::remove_if(pending_.begin(), pending_.end(),
+                     [&](const PendingRequest& p) { return p.apply_at + horizon <= now; }),
+      pending_.end());
+  return static_cast<int>(pending_.size()) < config_.max_in_flight;
+}
+
+PendingRequest HorizonClient::Send(double now) {
+  const double period = config_.period_s;
+  const double periods = std::max(1.0, std::ceil(rtt_.Expected() / period - 1e-9));
+  // The whole of the in-flight time stays within what a Lookahead may carry.
+  const double ahead = std::min(periods * period, kMaxInFlightS);
+  PendingRequest r;
+  r.id = next_id_++;
+  r.sent_at = now;
+  r.apply_at = now + ahead;
+  r.lookahead.steps = config_.horizon_steps;
+  r.lookahead.period_s = period;
+  // This period's command (as played), then what the schedule will play until apply_at.
+  const robot::Twist first = played_at_ == now ? played_ : robot::Twist{};
+  r.lookahead.in_flight.push_back({first, std::min(period, ahead)});
+  for (const TimedCommand& c : schedule_.Between(now + period, r.apply_at)) {
+    if (r.lookahead.in_flight.size() >= static_cast<size_t>(kMaxInFlight)) break;
+    r.lookahead.in_flight.push_back(c);
+  }
+  r.state = state_;
+  pending_.push_back(r);
+  return r;
+}
+
+bool HorizonClient::OnAnswer(uint64_t id, double now, const std::vector<robot::Twist>& horizon,
+                             const std::string& state) {
+  auto it = std::find_if(pending_.begin(), pending_.end(),
+                         [id](const PendingRequest& p) { return p.id == id; });
+  if (it == pending_.end()) return false;
+  const PendingRequest request = *it;
+  pending_.erase(it);
+  rtt_.Add(now - request.sent_at);
+  if (!schedule_.Accept(id, request.apply_at, config_.period_s, horizon, now)) return false;
+  state_ = state;
+  return true;
+}
+
+void HorizonClient::OnFailure(uint64_t id) {
+  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
+                                [id](const PendingRequest& p) { return p.id == id; }),
+                 pending_.end());
+}
+
+void HorizonClient::Reset() {
+  schedule_.Clear();
+  state_.clear();
+}
+
+}  // namespace mirage::remote

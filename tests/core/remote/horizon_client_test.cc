@@ -1,0 +1,149 @@
+// The robot's side of planning across a slow link: pipelined requests, the horizon played by
+// age, lost and reordered answers, the onboard check.
+#include "core/remote/horizon_client.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace mirage::remote {
+namespace {
+
+planning::Scan Open() {
+  return {geometry::LidarSpec::Ust10lx(30.0),
+          std::vector<float>(720, std::numeric_limits<float>::infinity())};
+}
+
+std::vector<robot::Twist> Horizon(double v, int n) {
+  std::vector<robot::Twist> h;
+  for (int k = 0; k < n; ++k) h.push_back({v + 0.01 * k, 0.0});
+  return h;
+}
+
+HorizonClientConfig Config() {
+  HorizonClientConfig c;
+  c.period_s = 0.05;
+  c.horizon_steps = 6;
+  c.max_in_flight = 3;
+  c.initial_rtt_s = 0.1;
+  return c;
+}
+
+TEST(HorizonClientTest, TheDefaultsAreValidAndBadOnesAreNamed) {
+  EXPECT_TRUE(HorizonClientConfig{}.Validate().ok());
+  HorizonClientConfig c;
+  c.max_in_flight = 0;
+  EXPECT_NE(c.Validate().message().find("max_in_flight"), std::string::npos);
+  c = HorizonClientConfig{};
+  c.horizon_steps = 100;
+  EXPECT_NE(c.Validate().message().find("horizon steps"), std::string::npos);
+  c = HorizonClientConfig{};
+  c.initial_rtt_s = std::nan("");
+  EXPECT_FALSE(c.Validate().ok());
+}
+
+TEST(HorizonClientTest, AnAnswerAppliesAtThePeriodItWasPlannedFor) {
+  HorizonClient client(Config());
+  const Play first = client.PlayAt(0.0, Open(), 1);
+  EXPECT_FALSE(first.from_horizon);  // nothing yet: zero
+  EXPECT_EQ(first.cmd.v, 0.0);
+  ASSERT_TRUE(client.CanSend(0.0));
+  const PendingRequest r = client.Send(0.0);
+  EXPECT_NEAR(r.apply_at, 0.1, 1e-12);          // the 100 ms initial estimate, two periods
+  ASSERT_EQ(r.lookahead.in_flight.size(), 2u);  // this period's zero, then the gap: zero
+  EXPECT_NEAR(TotalDuration(r.lookahead.in_flight), 0.1, 1e-12);
+  EXPECT_EQ(r.lookahead.steps, 6);
+  ASSERT_TRUE(client.OnAnswer(r.id, 0.08, Horizon(0.5, 6), "s1"));
+  EXPECT_FALSE(client.PlayAt(0.05, Open(), 1).from_horizon);  // not yet applying
+  const Play now = client.PlayAt(0.1, Open(), 1);
+  EXPECT_TRUE(now.from_horizon);
+  EXPECT_DOUBLE_EQ(now.cmd.v, 0.5);
+  EXPECT_EQ(client.Send(0.1).state, "s1");
+}
+
+TEST(HorizonClientTest, RequestsCarryWhatTheRobotWillDoUntilTheyApply) {
+  HorizonClient client(Config());
+  client.PlayAt(0.0, Open(), 1);
+  const PendingRequest r1 = client.Send(0.0);
+  ASSERT_TRUE(client.OnAnswer(r1.id, 0.1, Horizon(0.5, 6), ""));  // measured: 100 ms
+  const Play p = client.PlayAt(0.1, Open(), 1);
+  const PendingRequest r2 = client.Send(0.1);
+  // Planned for 0.1 + 0.1 (the measured round trip, mean + 2 deviations = 0.1 + 0.1 = 0.2 s,
+  // four periods): this period's command, then the horizon's steps 1..3.
+  EXPECT_NEAR(r2.apply_at - 0.1, client.rtt().Expected(), 0.05);
+  ASSERT_GE(r2.lookahead.in_flight.size(), 2u);
+  EXPECT_EQ(r2.lookahead.in_flight[0].cmd.v, p.cmd.v);
+  EXPECT_NEAR(r2.lookahead.in_flight[1].cmd.v, 0.51, 1e-12);
+  EXPECT_NEAR(TotalDuration(r2.lookahead.in_flight), r2.apply_at - 0.1, 1e-9);
+}
+
+TEST(HorizonClientTest, LostAnswersAreRiddenOutThenTheRobotStops) {
+  HorizonClient client(Config());
+  const PendingRequest r = client.Send(0.0);
+  ASSERT_TRUE(client.OnAnswer(r.id, 0.09, Horizon(0.5, 6), ""));
+  // Every later answer is lost: the horizon (0.1 .. 0.4 s) plays on, then zero.
+  for (int k = 2; k < 8; ++k) {
+    const double t = 0.05 * k;
+    EXPECT_TRUE(client.PlayAt(t, Open(), 1).from_horizon) << t;
+    if (client.CanSend(t)) client.Send(t);
+  }
+  const Play after = client.PlayAt(0.40, Open(), 1);
+  EXPECT_FALSE(after.from_horizon);
+  EXPECT_EQ(after.cmd.v, 0.0);
+  EXPECT_EQ(after.cmd.w, 0.0);
+}
+
+TEST(HorizonClientTest, ReorderedAndAbandonedAnswersAreDropped) {
+  HorizonClient client(Config());
+  const PendingRequest a = client.Send(0.0);
+  const PendingRequest b = client.Send(0.05);
+  ASSERT_TRUE(client.OnAnswer(b.id, 0.12, Horizon(0.7, 6), "b"));
+  EXPECT_FALSE(client.OnAnswer(a.id, 0.13, Horizon(0.1, 6), "a"));  // older than b
+  EXPECT_DOUBLE_EQ(client.PlayAt(0.15, Open(), 1).cmd.v, 0.7);
+  EXPECT_EQ(client.Send(0.15).state, "b");
+  EXPECT_FALSE(client.OnAnswer(12345, 0.2, Horizon(0.1, 6), "x"));  // never sent
+}
+
+TEST(HorizonClientTest, AtMostMaxInFlightAndSlotsFreeWhenTheirHorizonIsOver) {
+  HorizonClient client(Config());
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(client.CanSend(0.05 * k));
+    client.Send(0.05 * k);
+  }
+  EXPECT_FALSE(client.CanSend(0.15));
+  EXPECT_EQ(client.in_flight(), 3);
+  // The first was planned for 0.1 with a 0.3 s horizon: abandoned at 0.4.
+  EXPECT_TRUE(client.CanSend(0.4));
+  EXPECT_EQ(client.in_flight(), 2);
+  client.OnFailure(2);
+  EXPECT_EQ(client.in_flight(), 1);
+}
+
+TEST(HorizonClientTest, TheOnboardCheckSlowsAFullSpeedHorizonAtAWall) {
+  HorizonClient client(Config());
+  const PendingRequest r = client.Send(0.0);
+  ASSERT_TRUE(client.OnAnswer(r.id, 0.05, std::vector<robot::Twist>(6, {2.0, 0.0}), ""));
+  planning::Scan wall = Open();
+  for (int i = 0; i < wall.layout.beams; ++i) {
+    const double c = std::cos(wall.layout.BeamAngle(i));
+    if (c > 0.05) wall.ranges[static_cast<size_t>(i)] = static_cast<float>(0.6 / c);
+  }
+  const Play p = client.PlayAt(0.1, wall, 1);
+  EXPECT_TRUE(p.from_horizon);
+  EXPECT_NE(p.checked.verdict, Verdict::kPassed);
+  EXPECT_LT(p.cmd.v, 1.0);
+}
+
+TEST(HorizonClientTest, ResetForgetsTheHorizonAndTheState) {
+  HorizonClient client(Config());
+  const PendingRequest r = client.Send(0.0);
+  ASSERT_TRUE(client.OnAnswer(r.id, 0.05, Horizon(0.5, 6), "s"));
+  client.Reset();
+  EXPECT_FALSE(client.PlayAt(0.1, Open(), 1).from_horizon);
+  EXPECT_EQ(client.Send(0.1).state, "");
+}
+
+}  // namespace
+}  // namespace mirage::remote
