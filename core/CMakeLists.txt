@@ -112,6 +112,8 @@ mirage_library(planner_api
 mirage_library(dwa
   SOURCES
     planning/dwa_planner.cc
+    planning/dwa_rollouts.cc
+    planning/dwa_scoring.cc
   DEPS mirage::planner_api)
 
 # The learned planners' deployment pipelines (LfH, HLSD) and the planner factory.

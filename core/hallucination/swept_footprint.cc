@@ -62,15 +62,25 @@ double SweptFootprint::Distance(Vec2 p) const {
   return best;
 }
 
-void SweptFootprintCaster::Cast(const SweptFootprint& swept, BeamExits* out) {
-  const int n = fan_.beams();
-  const auto range_max = static_cast<float>(fan_.spec().range_max);
+// Every beam's reach 0, nothing pending, no box seen yet; the slab scratch sized to n beams.
+void SweptFootprintCaster::ResetScratch(int n) {
   reach_.assign(n, 0.0f);
   pending_.clear();
   last_box_.assign(n, -2);
   last_pending_.assign(n, -1);
   last_in_.resize(n);
   last_out_.resize(n);
+  t_in_.resize(n);
+  t_out_.resize(n);
+}
+
+// Each box's slab intervals along the beams it can cross, merged per beam into the reach from
+// the sensor or set aside as pending; then ResolvePending. The box loop, with its vectorised
+// slab pass, is the hot path and stays whole here.
+void SweptFootprintCaster::Cast(const SweptFootprint& swept, BeamExits* out) {
+  const int n = fan_.beams();
+  const auto range_max = static_cast<float>(fan_.spec().range_max);
+  ResetScratch(n);
   const Vec2 origin = fan_.origin();
 
   // Adds an interval to beam i: extends its reach, or waits as pending (returns its index).
@@ -84,8 +94,6 @@ void SweptFootprintCaster::Cast(const SweptFootprint& swept, BeamExits* out) {
     return static_cast<int>(pending_.size()) - 1;
   };
   const std::vector<OrientedBox>& boxes = swept.boxes();
-  t_in_.resize(n);
-  t_out_.resize(n);
   for (int k = 0; k < static_cast<int>(boxes.size()); ++k) {
     const OrientedBox& box = boxes[k];
     const Vec2 lo = box.ToLocal(origin);
@@ -142,9 +150,14 @@ void SweptFootprintCaster::Cast(const SweptFootprint& swept, BeamExits* out) {
     }
   }
 
-  // Intervals that started beyond the reach when they were seen: bucket them by beam, sort each
-  // beam's few by entry, and sweep once - extend the reach while they touch it, and the first
-  // one that does not is the re-entry.
+  ResolvePending(range_max, out);
+}
+
+// Intervals that started beyond the reach when they were seen: bucket them by beam, sort each
+// beam's few by entry, and sweep once - extend the reach while they touch it, and the first one
+// that does not is the re-entry.
+void SweptFootprintCaster::ResolvePending(float range_max, BeamExits* out) {
+  const int n = fan_.beams();
   out->exit.resize(n);
   out->reentry.assign(n, range_max);
   bucket_start_.assign(n + 1, 0);

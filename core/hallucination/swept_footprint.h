@@ -58,6 +58,11 @@ class SweptFootprintCaster {
     float t_in;
     float t_out;
   };
+  // Cast's first stage: the per-beam scratch reset for n beams.
+  void ResetScratch(int n);
+  // Cast's last stage: the pending intervals, sorted per beam, extend the reach or give the
+  // re-entry; writes the exits and re-entries.
+  void ResolvePending(float range_max, BeamExits* out);
   geometry::BeamFan fan_;
   std::vector<float> reach_;
   std::vector<Pending> pending_, sorted_;

@@ -242,30 +242,32 @@ absl::StatusOr<std::vector<geometry::Vec2>> GridPlanner::Plan(const OccupancyGri
   return path;
 }
 
-absl::Status GridPlanner::Plan(const OccupancyGrid& grid, geometry::Vec2 start, geometry::Vec2 goal,
-                               std::vector<geometry::Vec2>* path) {
-  path->clear();
-  if (!(std::isfinite(start.x) && std::isfinite(start.y) && std::isfinite(goal.x) &&
-        std::isfinite(goal.y))) {
-    return absl::InvalidArgumentError("GridPlanner::Plan: start and goal must be finite");
+// Where the search ends: the goal's cell when it is inside the window, else any cell on the
+// sides of the window that face it; with the A* heuristic towards it.
+struct GridPlanner::SearchGoal {
+  int n = 0;                 // window side, cells
+  double gx = 0, gy = 0;     // the goal in window cell coordinates
+  int t_ix = -1, t_iy = -1;  // its cell, when inside
+  bool inside = false;
+  int target = -1;  // its cell index, when inside
+  bool exit_left = false, exit_right = false, exit_down = false, exit_up = false;
+
+  float Heuristic(int x, int y) const {
+    if (inside) {
+      const int ax = std::abs(x - t_ix), ay = std::abs(y - t_iy);
+      return static_cast<float>(std::max(ax, ay) + (kSqrt2 - 1.0) * std::min(ax, ay));
+    }
+    const double ddx = x + 0.5 - gx, ddy = y + 0.5 - gy;
+    return static_cast<float>(std::sqrt(ddx * ddx + ddy * ddy));
   }
-  const double res = grid.resolution();
-  if (config_.inflation_radius / res > kMaxRadiusCells) {
-    return absl::InvalidArgumentError(absl::StrCat("GridPlannerConfig.inflation_radius is over ",
-                                                   kMaxRadiusCells, " cells of ", res, " m"));
+  bool IsExit(int x, int y) const {
+    return (exit_left && x == 0) || (exit_right && x == n - 1) || (exit_down && y == 0) ||
+           (exit_up && y == n - 1);
   }
-  int s_ix, s_iy;
-  if (!grid.CellOf(start, &s_ix, &s_iy)) {
-    return absl::InvalidArgumentError(absl::StrCat("GridPlanner::Plan: start (", start.x, ", ",
-                                                   start.y, ") is outside the grid window"));
-  }
-  Prepare(res);
-  const int n = grid.size();
-  // The work is bounded by the window, not by the goal's distance: a goal farther than
-  // kGoalReachSides window sides from the start is taken as the point at that distance in its
-  // direction (the exit cell towards it is the same in all but a rounding), so the straight
-  // line beyond the window is never longer than that and no coordinate below overflows.
-  goal = start + geometry::ClampNorm(goal - start, kGoalReachSides * n * res);
+};
+
+// Sizes the scratch to an n x n grid and starts a new node generation; returns its 'seen' tag.
+uint32_t GridPlanner::BeginSearch(int n) {
   if (n != n_) {
     n_ = n;
     const size_t cells = static_cast<size_t>(n) * n;
@@ -283,34 +285,18 @@ absl::Status GridPlanner::Plan(const OccupancyGrid& grid, geometry::Vec2 start, 
     std::fill(nodes_.begin(), nodes_.end(), Node{0.0f, 0u});
     generation_ = 1;
   }
-  const uint32_t seen = generation_ << 4, closed = seen | kClosedBit;
-  DistanceTransform(grid);
+  return generation_ << 4;
+}
+
+// A* over the window's 8-connected cells (the hot loop, kept whole): lethal cells are entered
+// only from lethal space, and no diagonal cuts a lethal corner. Returns the end cell, or -1.
+int GridPlanner::Search(const OccupancyGrid& grid, const SearchGoal& target, int start_cell,
+                        uint32_t seen) {
+  const SearchGoal goal = target;  // a local copy: the node stores below cannot alias it
+  const int n = grid.size();
+  const uint32_t closed = seen | kClosedBit;
   const uint8_t* states = grid.cells();
-
-  // The goal in window cell coordinates; inside or which sides of the window face it.
-  const double gx = goal.x / res - grid.origin_ix(), gy = goal.y / res - grid.origin_iy();
-  int t_ix = -1, t_iy = -1;
-  const bool goal_inside = grid.CellOf(goal, &t_ix, &t_iy);
-  const int target = goal_inside ? t_iy * n + t_ix : -1;
-  if (goal_inside && CellCost(target, states) < 0.0f) {
-    return absl::NotFoundError("GridPlanner::Plan: the goal is in lethal space");
-  }
-  const bool exit_left = gx < 0.0, exit_right = gx >= n, exit_down = gy < 0.0, exit_up = gy >= n;
-  auto heuristic = [&](int x, int y) -> float {
-    if (goal_inside) {
-      const int ax = std::abs(x - t_ix), ay = std::abs(y - t_iy);
-      return static_cast<float>(std::max(ax, ay) + (kSqrt2 - 1.0) * std::min(ax, ay));
-    }
-    const double ddx = x + 0.5 - gx, ddy = y + 0.5 - gy;
-    return static_cast<float>(std::sqrt(ddx * ddx + ddy * ddy));
-  };
-  auto is_exit = [&](int x, int y) {
-    return (exit_left && x == 0) || (exit_right && x == n - 1) || (exit_down && y == 0) ||
-           (exit_up && y == n - 1);
-  };
-
   const float unknown_cost = static_cast<float>(config_.unknown_cost);
-  const int start_cell = s_iy * n + s_ix;
   Node* nodes = nodes_.data();
   const uint16_t* d2 = d2_.data();
   const int lethal_d2 = lethal_d2_;
@@ -318,18 +304,14 @@ absl::Status GridPlanner::Plan(const OccupancyGrid& grid, geometry::Vec2 start, 
   for (int k = 0; k < 8; ++k) offset[k] = kDy[k] * n + kDx[k];
   heap_.clear();
   nodes[start_cell] = {0.0f, seen};
-  HeapPush({kTieBreak * heuristic(s_ix, s_iy), start_cell});
-  int end_cell = -1;
+  HeapPush({kTieBreak * goal.Heuristic(start_cell % n, start_cell / n), start_cell});
   while (!heap_.empty()) {
     const int cell = HeapPop().cell;
     Node& node = nodes[cell];
     if ((node.tag & ~kParentMask) == closed) continue;  // a stale entry
     node.tag |= kClosedBit;
     const int x = cell % n, y = cell / n;
-    if (goal_inside ? cell == target : is_exit(x, y)) {
-      end_cell = cell;
-      break;
-    }
+    if (goal.inside ? cell == goal.target : goal.IsExit(x, y)) return cell;
     const float g = node.g;
     const bool from_lethal = d2[cell] < lethal_d2;
     const bool interior = x > 0 && y > 0 && x < n - 1 && y < n - 1;
@@ -354,20 +336,75 @@ absl::Status GridPlanner::Plan(const OccupancyGrid& grid, geometry::Vec2 start, 
       if (nb_seen && ng >= nb.g) continue;
       nb.g = ng;
       nb.tag = seen | static_cast<uint32_t>(k);
-      HeapPush({ng + kTieBreak * heuristic(nx, ny), next});
+      HeapPush({ng + kTieBreak * goal.Heuristic(nx, ny), next});
     }
   }
-  if (end_cell < 0) {
-    return absl::NotFoundError(absl::StrCat("GridPlanner::Plan: no path from (", start.x, ", ",
-                                            start.y, ") to (", goal.x, ", ", goal.y, ")"));
-  }
+  return -1;
+}
+
+// The grid path from start_cell to end_cell into cells_, following each cell's parent move.
+void GridPlanner::TraceCells(int n, int start_cell, int end_cell) {
+  int offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = kDy[k] * n + kDx[k];
+  const Node* nodes = nodes_.data();
   cells_.clear();
   for (int c = end_cell;; c -= offset[nodes[c].tag & kParentMask]) {
     cells_.push_back(c);
     if (c == start_cell) break;
   }
   std::reverse(cells_.begin(), cells_.end());
-  BuildPath(grid, start, goal, goal_inside, path);
+}
+
+absl::Status GridPlanner::Plan(const OccupancyGrid& grid, geometry::Vec2 start, geometry::Vec2 goal,
+                               std::vector<geometry::Vec2>* path) {
+  path->clear();
+  if (!(std::isfinite(start.x) && std::isfinite(start.y) && std::isfinite(goal.x) &&
+        std::isfinite(goal.y))) {
+    return absl::InvalidArgumentError("GridPlanner::Plan: start and goal must be finite");
+  }
+  const double res = grid.resolution();
+  if (config_.inflation_radius / res > kMaxRadiusCells) {
+    return absl::InvalidArgumentError(absl::StrCat("GridPlannerConfig.inflation_radius is over ",
+                                                   kMaxRadiusCells, " cells of ", res, " m"));
+  }
+  int s_ix, s_iy;
+  if (!grid.CellOf(start, &s_ix, &s_iy)) {
+    return absl::InvalidArgumentError(absl::StrCat("GridPlanner::Plan: start (", start.x, ", ",
+                                                   start.y, ") is outside the grid window"));
+  }
+  Prepare(res);
+  const int n = grid.size();
+  // The work is bounded by the window, not by the goal's distance: a goal farther than
+  // kGoalReachSides window sides from the start is taken as the point at that distance in its
+  // direction (the exit cell towards it is the same in all but a rounding), so the straight
+  // line beyond the window is never longer than that and no coordinate below overflows.
+  goal = start + geometry::ClampNorm(goal - start, kGoalReachSides * n * res);
+  const uint32_t seen = BeginSearch(n);
+  DistanceTransform(grid);
+
+  // The goal in window cell coordinates; inside or which sides of the window face it.
+  SearchGoal target;
+  target.n = n;
+  target.gx = goal.x / res - grid.origin_ix();
+  target.gy = goal.y / res - grid.origin_iy();
+  target.inside = grid.CellOf(goal, &target.t_ix, &target.t_iy);
+  target.target = target.inside ? target.t_iy * n + target.t_ix : -1;
+  if (target.inside && CellCost(target.target, grid.cells()) < 0.0f) {
+    return absl::NotFoundError("GridPlanner::Plan: the goal is in lethal space");
+  }
+  target.exit_left = target.gx < 0.0;
+  target.exit_right = target.gx >= n;
+  target.exit_down = target.gy < 0.0;
+  target.exit_up = target.gy >= n;
+
+  const int start_cell = s_iy * n + s_ix;
+  const int end_cell = Search(grid, target, start_cell, seen);
+  if (end_cell < 0) {
+    return absl::NotFoundError(absl::StrCat("GridPlanner::Plan: no path from (", start.x, ", ",
+                                            start.y, ") to (", goal.x, ", ", goal.y, ")"));
+  }
+  TraceCells(n, start_cell, end_cell);
+  BuildPath(grid, start, goal, target.inside, path);
   return absl::OkStatus();
 }
 

@@ -105,6 +105,12 @@ class GridPlanner {
   double SegmentCost(double ax, double ay, double bx, double by, const uint8_t* states) const;
   void BuildPath(const OccupancyGrid& grid, geometry::Vec2 start, geometry::Vec2 goal,
                  bool goal_inside, std::vector<geometry::Vec2>* path);
+  // Plan's stages: sizing the scratch and starting a node generation (returns its tag), the A*
+  // search (the end cell, or -1), and the parent walk back into cells_.
+  struct SearchGoal;  // the goal cell or the exit sides, and the heuristic (grid_planner.cc)
+  uint32_t BeginSearch(int n);
+  int Search(const OccupancyGrid& grid, const SearchGoal& goal, int start_cell, uint32_t seen);
+  void TraceCells(int n, int start_cell, int end_cell);
 
   GridPlannerConfig config_;
   // Per-resolution constants.

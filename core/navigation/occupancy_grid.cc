@@ -170,6 +170,8 @@ void OccupancyGrid::Recentre(geometry::Vec2 centre) {
   }
 }
 
+// The scan update, in four stages; the per-beam loops stay whole inside MarkReturns and
+// TraceFreeSpace (the hot path), which are called once per scan.
 void OccupancyGrid::Integrate(const geometry::Pose2& robot, const geometry::LidarSpec& layout,
                               const float* ranges) {
   const geometry::Pose2 sensor = layout.SensorPose(robot);
@@ -177,45 +179,59 @@ void OccupancyGrid::Integrate(const geometry::Pose2& robot, const geometry::Lida
         std::isfinite(robot.x) && std::isfinite(robot.y))) {
     return;  // no usable pose: nothing to integrate
   }
+  const uint8_t scan = BeginScan(robot.Position());
+  UpdateTraceStarts(layout);
+  MarkReturns(sensor, layout, ranges, scan);
+  TraceFreeSpace(layout.beams, scan);
+}
+
+// Re-centres the window when the robot is near its edge, and numbers the new scan.
+uint8_t OccupancyGrid::BeginScan(geometry::Vec2 robot) {
   const int n = config_.size_cells;
   const int margin = n / 4;
   int rx, ry;
-  if (!CellOf(robot.Position(), &rx, &ry) || rx < margin || ry < margin || rx >= n - margin ||
+  if (!CellOf(robot, &rx, &ry) || rx < margin || ry < margin || rx >= n - margin ||
       ry >= n - margin) {
-    Recentre(robot.Position());
+    Recentre(robot);
   }
   if (++scan_ == 0) {  // the stamps wrapped: forget them all
     std::fill(stamp_.begin(), stamp_.end(), 0);
     scan_ = 1;
   }
-  const uint8_t scan = scan_;
+  return scan_;
+}
 
+// Sizes beams_ for the layout, and recomputes where each beam's trace starts when it changes.
+void OccupancyGrid::UpdateTraceStarts(const geometry::LidarSpec& layout) {
+  if (static_cast<int>(beams_.size()) < layout.beams) beams_.resize(layout.beams);
+  if (layout.beams == skip_beams_ && layout.angle_increment == skip_increment_) return;
+  // Beam i at level L (the trailing zero bits of i; beam 0 the top level) is traced from where
+  // the fan of higher-level beams, 2^(L+1) increments apart, spreads to half a cell: closer in,
+  // a traced beam passes within a quarter cell of it, so through the same cells.
+  skip_beams_ = layout.beams;
+  skip_increment_ = layout.angle_increment;
+  trace_from_.assign(layout.beams, 0.0f);
+  // The last beam is traced in full too, so the fan's far edge is covered like its first.
+  for (int i = 1; i < layout.beams - 1 && layout.angle_increment > 0.0; ++i) {
+    int level = 0;
+    while (((i >> level) & 1) == 0) ++level;
+    const double from =
+        0.25 * config_.resolution / (std::ldexp(1.0, level) * layout.angle_increment);
+    trace_from_[i] = from < 0.5 * config_.resolution ? 0.0f : static_cast<float>(from);
+  }
+}
+
+// Pass 1: returns (a hit in each return's cell) and each beam's free-space segment, clipped to
+// the window, into beams_. Beam directions are rotated incrementally from the first one.
+void OccupancyGrid::MarkReturns(const geometry::Pose2& sensor, const geometry::LidarSpec& layout,
+                                const float* ranges, uint8_t scan) {
+  const int n = config_.size_cells;
   const double inv_res = 1.0 / config_.resolution;
   const double sx = sensor.x / config_.resolution - origin_ix_;  // window cell coordinates
   const double sy = sensor.y / config_.resolution - origin_iy_;
   const double hi = n - 1e-6;  // clip box: cell coordinates in [0, n)
   const double no_return_range = std::min(config_.max_trace_range, layout.range_max);
   const float hit = static_cast<float>(config_.hit_log_odds);
-  const float miss = static_cast<float>(config_.miss_log_odds);
-  if (static_cast<int>(beams_.size()) < layout.beams) beams_.resize(layout.beams);
-  if (layout.beams != skip_beams_ || layout.angle_increment != skip_increment_) {
-    // Beam i at level L (the trailing zero bits of i; beam 0 the top level) is traced from
-    // where the fan of higher-level beams, 2^(L+1) increments apart, spreads to half a cell:
-    // closer in, a traced beam passes within a quarter cell of it, so through the same cells.
-    skip_beams_ = layout.beams;
-    skip_increment_ = layout.angle_increment;
-    trace_from_.assign(layout.beams, 0.0f);
-    // The last beam is traced in full too, so the fan's far edge is covered like its first.
-    for (int i = 1; i < layout.beams - 1 && layout.angle_increment > 0.0; ++i) {
-      int level = 0;
-      while (((i >> level) & 1) == 0) ++level;
-      const double from =
-          0.25 * config_.resolution / (std::ldexp(1.0, level) * layout.angle_increment);
-      trace_from_[i] = from < 0.5 * config_.resolution ? 0.0f : static_cast<float>(from);
-    }
-  }
-
-  // Pass 1: returns. Beam directions are rotated incrementally from the first one.
   const double a0 = sensor.yaw + layout.angle_min;
   double c = std::cos(a0), s = std::sin(a0);
   const double cd = std::cos(layout.angle_increment), sd = std::sin(layout.angle_increment);
@@ -260,17 +276,21 @@ void OccupancyGrid::Integrate(const geometry::Pose2& robot, const geometry::Lida
     b.x1 = x1;
     b.y1 = y1;
   }
+}
 
-  // Pass 2: free space along each beam: every cell the segment crosses, in the order it crosses
-  // them (a supercover DDA on fixed-point coordinates, so the decisions are exact and the walk
-  // ends in the end cell after |dx| + |dy| steps), skipping cells already changed this scan.
+// Pass 2: free space along each beam: every cell the segment crosses, in the order it crosses
+// them (a supercover DDA on fixed-point coordinates, so the decisions are exact and the walk
+// ends in the end cell after |dx| + |dy| steps), skipping cells already changed this scan.
+void OccupancyGrid::TraceFreeSpace(int beams, uint8_t scan) {
+  const int n = config_.size_cells;
+  const float miss = static_cast<float>(config_.miss_log_odds);
   // Locals, not members: the byte stores below could alias them and force reloads.
   uint8_t* stamp = stamp_.data();
   float* log_odds = log_odds_.data();
   uint8_t* states = state_.data();
   const float lo_min = static_cast<float>(config_.min_log_odds);  // a miss only lowers
   const float occupied = static_cast<float>(config_.occupied_log_odds);
-  for (int i = 0; i < layout.beams; ++i) {
+  for (int i = 0; i < beams; ++i) {
     const BeamEnd& b = beams_[i];
     if (!b.trace) continue;
     constexpr int kFrac = 12;  // 1/4096 cell: coordinates < 2^25, products < 2^50

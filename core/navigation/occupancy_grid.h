@@ -86,6 +86,13 @@ class OccupancyGrid {
   int Index(int ix, int iy) const { return iy * config_.size_cells + ix; }
   // Adds 'delta' to cell 'i' (clamped) and updates its state.
   void Update(int i, float delta);
+  // Integrate's stages: re-centre and number the scan; size beams_ and refresh trace_from_ for
+  // the layout; pass 1 (hits, and each beam's segment into beams_); pass 2 (free cells).
+  uint8_t BeginScan(geometry::Vec2 robot);
+  void UpdateTraceStarts(const geometry::LidarSpec& layout);
+  void MarkReturns(const geometry::Pose2& sensor, const geometry::LidarSpec& layout,
+                   const float* ranges, uint8_t scan);
+  void TraceFreeSpace(int beams, uint8_t scan);
 
   GridConfig config_;
   int origin_ix_ = 0, origin_iy_ = 0;  // world cell index of window cell (0, 0)

@@ -95,6 +95,170 @@ std::string DatasetOf(const std::string& provenance) {
   return provenance.substr(from, provenance.find(' ', from) - from);
 }
 
+// The network for 'samples' (inputs from the LiDAR layout, the goal and optionally the
+// velocity; config.hidden leaky-ReLU layers; two outputs), initialised, with the input and
+// output normalisation fitted on the training split.
+void InitModel(const data::SampleSet& samples, const TrainConfig& config, const std::string& name,
+               const Split& split, Model* model) {
+  model->name = name;
+  model->encoding.lidar = samples.lidar;
+  model->encoding.use_velocity = config.use_velocity;
+  Architecture arch;
+  arch.inputs = model->encoding.size();
+  arch.leaky_slope = config.leaky_slope;
+  arch.layers.clear();
+  for (int h : config.hidden) arch.layers.push_back({h, Activation::kLeakyRelu});
+  arch.layers.push_back({2, Activation::kIdentity});
+  model->mlp = Mlp(arch);
+  model->mlp.Initialize(common::Rng::DeriveSeed(config.seed, 0x1417));
+  FitNormalisation(samples, split.train, model);
+}
+
+// Range noise: one pool of N(0, sigma) values; each sample reads a random window of it.
+std::vector<float> NoisePool(const TrainConfig& config) {
+  std::vector<float> noise_pool(kNoisePoolSize);
+  common::Rng rng(common::Rng::DeriveSeed(config.seed, 0x2017));
+  for (float& v : noise_pool) v = static_cast<float>(config.range_noise_m * rng.Normal());
+  return noise_pool;
+}
+
+// The epochs' working state and their two passes: one epoch of mini-batch steps over the
+// shuffled training split, and the validation loss.
+class EpochRunner {
+ public:
+  EpochRunner(const data::SampleSet& samples, const TrainConfig& config, const Split& split,
+              Model* model)
+      : samples_(samples),
+        config_(config),
+        split_(split),
+        model_(*model),
+        step_(&model->mlp, config.threads),
+        noise_pool_(NoisePool(config)),
+        noisy_(config.range_noise_m > 0.0),
+        beams_(samples.lidar.beams),
+        n_in_(model->encoding.size()),
+        noisy_ranges_(beams_),
+        order_(split.train),
+        batches_(order_.size() / config.batch_size) {}  // the remainder is dropped
+
+  size_t batches() const { return batches_; }
+
+  // One pass of Adam steps at 'lr' over the training split, reshuffled; the mean batch loss.
+  double TrainEpoch(int epoch, double lr, const TrainProgressFn& progress) {
+    common::Rng shuffle(common::Rng::DeriveSeed(config_.seed, 1000 + epoch));
+    for (size_t i = order_.size(); i > 1; --i) {
+      std::swap(order_[i - 1], order_[static_cast<size_t>(shuffle.UniformInt(0, i - 1))]);
+    }
+    double loss_sum = 0.0;
+    const uint64_t noise_seed = common::Rng::DeriveSeed(config_.seed, 5000 + epoch);
+    x_.resize(n_in_, config_.batch_size);
+    target_.resize(2, config_.batch_size);
+    for (size_t b = 0; b < batches_; ++b) {
+      for (int k = 0; k < config_.batch_size; ++k) {
+        const uint32_t j = order_[b * config_.batch_size + k];
+        const float* noise = nullptr;
+        if (noisy_) {
+          common::Rng pick(common::Rng::DeriveSeed(noise_seed, j));
+          noise = noise_pool_.data() + pick.UniformInt(0, kNoisePoolSize - beams_);
+        }
+        EncodeSample(samples_, j, model_, noise, noisy_ranges_.data(), x_.col(k).data(),
+                     target_.col(k).data());
+      }
+      loss_sum += step_.Step(x_, target_, lr);
+      if (progress && (b % 64 == 0)) progress({epoch, config_.max_epochs, b, batches_, nullptr});
+    }
+    return loss_sum / static_cast<double>(std::max<size_t>(batches_, 1));
+  }
+
+  // Validation loss (normalised MSE) of the current weights.
+  double Validate() {
+    double sse = 0.0;
+    for (size_t from = 0; from < split_.val.size(); from += kValidationChunk) {
+      const size_t count = std::min(kValidationChunk, split_.val.size() - from);
+      x_.resize(n_in_, static_cast<Eigen::Index>(count));
+      target_.resize(2, static_cast<Eigen::Index>(count));
+      for (size_t k = 0; k < count; ++k) {
+        EncodeSample(samples_, split_.val[from + k], model_, nullptr, nullptr,
+                     x_.col(static_cast<Eigen::Index>(k)).data(),
+                     target_.col(static_cast<Eigen::Index>(k)).data());
+      }
+      sse += step_.SquaredError(x_, target_);
+    }
+    return sse / (2.0 * static_cast<double>(split_.val.size()));
+  }
+
+ private:
+  const data::SampleSet& samples_;
+  const TrainConfig& config_;
+  const Split& split_;
+  const Model& model_;
+  TrainingStep step_;
+  std::vector<float> noise_pool_;
+  bool noisy_;
+  int beams_;
+  int n_in_;
+  std::vector<float> noisy_ranges_;
+  std::vector<uint32_t> order_;
+  size_t batches_;
+  Eigen::MatrixXf x_, target_;
+};
+
+// Keeping the best weights, learning-rate decay on a plateau, and early stopping.
+class Schedule {
+ public:
+  explicit Schedule(const TrainConfig& config) : config_(config), lr_(config.learning_rate) {}
+  double lr() const { return lr_; }
+
+  // After an epoch: true when its weights are the best so far (keep them); sets *stop when
+  // training should end.
+  bool Update(double val_loss, bool* stop) {
+    *stop = false;
+    if (val_loss < best_val_ * (1.0 - 1e-4)) {
+      best_val_ = val_loss;
+      since_best_ = 0;
+      since_lr_change_ = 0;
+      return true;
+    }
+    ++since_best_;
+    ++since_lr_change_;
+    if (since_best_ >= config_.early_stop_patience) {
+      *stop = true;
+      return false;
+    }
+    if (since_lr_change_ >= config_.lr_patience && lr_ > config_.min_learning_rate) {
+      lr_ = std::max(config_.min_learning_rate, lr_ * config_.lr_decay);
+      since_lr_change_ = 0;
+    }
+    return false;
+  }
+
+ private:
+  const TrainConfig& config_;
+  double best_val_ = std::numeric_limits<double>::infinity();
+  double lr_;
+  int since_best_ = 0, since_lr_change_ = 0;
+};
+
+// What the model file records of its training: the data, the settings and the kept epoch.
+void FillProvenance(const data::SampleSet& samples, const TrainConfig& config, const Split& split,
+                    const TrainingHistory& history, double train_seconds, Model* model) {
+  const EpochStats& kept = history.epochs[history.best_epoch - 1];
+  Provenance& p = model->provenance;
+  p.technique = samples.technique;
+  p.dataset = DatasetOf(samples.provenance);
+  p.samples = samples.provenance;
+  p.seed = config.seed;
+  p.epochs = static_cast<int>(history.epochs.size());
+  p.best_epoch = history.best_epoch;
+  p.train_loss = kept.train_loss;
+  p.val_loss = kept.val_loss;
+  p.train_seconds = train_seconds;
+  p.threads = config.threads;
+  p.train_samples = static_cast<int64_t>(split.train.size());
+  p.val_samples = static_cast<int64_t>(split.val.size());
+  p.code_version = kMirageVersion;
+}
+
 }  // namespace
 
 absl::Status TrainConfig::Validate() const {
@@ -128,6 +292,8 @@ absl::Status TrainConfig::Validate() const {
   return absl::OkStatus();
 }
 
+// Splits the samples, builds the network, then runs epochs (train, validate, schedule) until
+// max_epochs or early stopping, and returns the best epoch's weights with their provenance.
 absl::StatusOr<TrainResult> Train(const data::SampleSet& samples, const TrainConfig& config,
                                   const std::string& name, const TrainProgressFn& progress) {
   if (absl::Status s = config.Validate(); !s.ok()) return s;
@@ -140,130 +306,38 @@ absl::StatusOr<TrainResult> Train(const data::SampleSet& samples, const TrainCon
 
   TrainResult result;
   Model& model = result.model;
-  model.name = name;
-  model.encoding.lidar = samples.lidar;
-  model.encoding.use_velocity = config.use_velocity;
-  Architecture arch;
-  arch.inputs = model.encoding.size();
-  arch.leaky_slope = config.leaky_slope;
-  arch.layers.clear();
-  for (int h : config.hidden) arch.layers.push_back({h, Activation::kLeakyRelu});
-  arch.layers.push_back({2, Activation::kIdentity});
-  model.mlp = Mlp(arch);
-  model.mlp.Initialize(common::Rng::DeriveSeed(config.seed, 0x1417));
-  FitNormalisation(samples, split.train, &model);
-
-  // Range noise: one pool of N(0, sigma) values; each sample reads a random window of it.
-  std::vector<float> noise_pool(kNoisePoolSize);
-  {
-    common::Rng rng(common::Rng::DeriveSeed(config.seed, 0x2017));
-    for (float& v : noise_pool) v = static_cast<float>(config.range_noise_m * rng.Normal());
-  }
-  const bool noisy = config.range_noise_m > 0.0;
-  const int beams = samples.lidar.beams;
-  const int n_in = arch.inputs;
-
-  TrainingStep step(&model.mlp, config.threads);
-  std::vector<float> noisy_ranges(beams);
+  InitModel(samples, config, name, split, &model);
+  EpochRunner runner(samples, config, split, &model);
+  Schedule schedule(config);
   Mlp best = model.mlp;
-  double best_val = std::numeric_limits<double>::infinity();
-  double lr = config.learning_rate;
-  int since_best = 0, since_lr_change = 0;
-
-  std::vector<uint32_t> order = split.train;
-  const size_t batches = order.size() / config.batch_size;  // the remainder is dropped
   const auto clock_start = std::chrono::steady_clock::now();
-  Eigen::MatrixXf x, target;
-
-  // Validation loss (normalised MSE) of the current weights.
-  auto validate = [&]() {
-    double sse = 0.0;
-    for (size_t from = 0; from < split.val.size(); from += kValidationChunk) {
-      const size_t count = std::min(kValidationChunk, split.val.size() - from);
-      x.resize(n_in, static_cast<Eigen::Index>(count));
-      target.resize(2, static_cast<Eigen::Index>(count));
-      for (size_t k = 0; k < count; ++k) {
-        EncodeSample(samples, split.val[from + k], model, nullptr, nullptr,
-                     x.col(static_cast<Eigen::Index>(k)).data(),
-                     target.col(static_cast<Eigen::Index>(k)).data());
-      }
-      sse += step.SquaredError(x, target);
-    }
-    return sse / (2.0 * static_cast<double>(split.val.size()));
-  };
-
   for (int epoch = 1; epoch <= config.max_epochs; ++epoch) {
     const auto epoch_start = std::chrono::steady_clock::now();
-    common::Rng shuffle(common::Rng::DeriveSeed(config.seed, 1000 + epoch));
-    for (size_t i = order.size(); i > 1; --i) {
-      std::swap(order[i - 1], order[static_cast<size_t>(shuffle.UniformInt(0, i - 1))]);
-    }
-    double loss_sum = 0.0;
-    const uint64_t noise_seed = common::Rng::DeriveSeed(config.seed, 5000 + epoch);
-    x.resize(n_in, config.batch_size);
-    target.resize(2, config.batch_size);
-    for (size_t b = 0; b < batches; ++b) {
-      for (int k = 0; k < config.batch_size; ++k) {
-        const uint32_t j = order[b * config.batch_size + k];
-        const float* noise = nullptr;
-        if (noisy) {
-          common::Rng pick(common::Rng::DeriveSeed(noise_seed, j));
-          noise = noise_pool.data() + pick.UniformInt(0, kNoisePoolSize - beams);
-        }
-        EncodeSample(samples, j, model, noise, noisy_ranges.data(), x.col(k).data(),
-                     target.col(k).data());
-      }
-      loss_sum += step.Step(x, target, lr);
-      if (progress && (b % 64 == 0)) progress({epoch, config.max_epochs, b, batches, nullptr});
-    }
-
     EpochStats stats;
     stats.epoch = epoch;
-    stats.train_loss = loss_sum / static_cast<double>(std::max<size_t>(batches, 1));
-    stats.val_loss = validate();
-    stats.learning_rate = lr;
+    stats.learning_rate = schedule.lr();
+    stats.train_loss = runner.TrainEpoch(epoch, stats.learning_rate, progress);
+    stats.val_loss = runner.Validate();
     stats.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
     result.history.epochs.push_back(stats);
-    if (progress) progress({epoch, config.max_epochs, batches, batches, &stats});
-
-    if (stats.val_loss < best_val * (1.0 - 1e-4)) {
-      best_val = stats.val_loss;
+    if (progress) progress({epoch, config.max_epochs, runner.batches(), runner.batches(), &stats});
+    bool stop;
+    if (schedule.Update(stats.val_loss, &stop)) {
       best = model.mlp;
       result.history.best_epoch = epoch;
-      since_best = 0;
-      since_lr_change = 0;
-    } else {
-      ++since_best;
-      ++since_lr_change;
-      if (since_best >= config.early_stop_patience) {
-        result.history.stopped_early = epoch < config.max_epochs;
-        break;
-      }
-      if (since_lr_change >= config.lr_patience && lr > config.min_learning_rate) {
-        lr = std::max(config.min_learning_rate, lr * config.lr_decay);
-        since_lr_change = 0;
-      }
+    }
+    if (stop) {
+      result.history.stopped_early = epoch < config.max_epochs;
+      break;
     }
   }
 
   model.mlp = best;
-  const EpochStats& kept = result.history.epochs[result.history.best_epoch - 1];
-  Provenance& p = model.provenance;
-  p.technique = samples.technique;
-  p.dataset = DatasetOf(samples.provenance);
-  p.samples = samples.provenance;
-  p.seed = config.seed;
-  p.epochs = static_cast<int>(result.history.epochs.size());
-  p.best_epoch = result.history.best_epoch;
-  p.train_loss = kept.train_loss;
-  p.val_loss = kept.val_loss;
-  p.train_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-  p.threads = config.threads;
-  p.train_samples = static_cast<int64_t>(split.train.size());
-  p.val_samples = static_cast<int64_t>(split.val.size());
-  p.code_version = kMirageVersion;
+  FillProvenance(
+      samples, config, split, result.history,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count(),
+      &model);
   return result;
 }
 

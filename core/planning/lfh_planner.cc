@@ -88,6 +88,83 @@ void CorridorPoses(const std::vector<geometry::Vec2>& path, double length,
   }
 }
 
+// Step 1, the path ahead: the request's, else planned on a grid from this scan (setting
+// *planned), else straight to the goal.
+std::vector<geometry::Vec2> PathToFollow(const LfhConfig& config, const PlanInput& input,
+                                         geometry::Vec2 goal, LfhScratch& scratch, bool* planned) {
+  std::vector<geometry::Vec2> ahead = PathAhead(input.global_path);
+  if (ahead.empty() && config.plan_locally) {
+    scratch.grid.Clear();
+    scratch.grid.Recentre({0.0, 0.0});
+    scratch.grid.Integrate(geometry::Pose2{}, input.scan.layout, input.scan.ranges.data());
+    absl::StatusOr<std::vector<geometry::Vec2>> path =
+        scratch.grid_planner.Plan(scratch.grid, {0.0, 0.0}, goal);
+    if (path.ok()) {
+      ahead = *std::move(path);
+      *planned = true;
+    }
+  }
+  if (ahead.empty()) ahead = {{0.0, 0.0}, goal};
+  return ahead;
+}
+
+// Steps 2-3, the network's command: its scan is the corridor along 'path' hallucinated as most
+// constrained (or the real scan resampled, with hallucination off).
+robot::Twist NetworkCommand(const nn::Model& model, const nn::PredictorWeights& weights,
+                            const LfhConfig& config, const PlanInput& input,
+                            const std::vector<geometry::Vec2>& path, geometry::Vec2 local_goal,
+                            LfhScratch& scratch) {
+  if (config.hallucinate) {
+    CorridorPoses(path, config.hallucination.plan.horizon_length_m, &scratch.poses);
+    const hallucination::Plan plan =
+        hallucination::PlanFromPoses(scratch.poses, config.hallucination.plan);
+    scratch.hallucinator.MostConstrained(plan, &scratch.scan);
+    return weights.Predict(scratch.scan.exits.exit.data(), local_goal, input.velocity,
+                           &scratch.predictor);
+  }
+  thread_local std::vector<float> ranges;
+  ranges.assign(model.encoding.lidar.beams, static_cast<float>(model.encoding.lidar.range_max));
+  ScanResampler(model.encoding.lidar).Resample(input.scan, ranges.data());
+  return weights.Predict(ranges.data(), local_goal, input.velocity, &scratch.predictor);
+}
+
+// Step 4: turns in place while the path direction ('error', rad) is far off the heading, with
+// hysteresis kept in the state; true while turning.
+bool UpdateTurning(const LfhConfig& config, double error, PlannerState* state) {
+  if (config.turn_in_place) {
+    if (state->turning && std::abs(error) < config.turn_exit) state->turning = false;
+    if (!state->turning && std::abs(error) > config.turn_enter) state->turning = true;
+  }
+  return config.turn_in_place && state->turning;
+}
+
+// Steps 5-6: speed modulation of 'policy' against the real scan, and recovery; sets out's
+// command, and its mode, reason and collision probability when they change.
+void ModulateSpeed(const LfhConfig& config, const PlanInput& input, const robot::Twist& policy,
+                   geometry::Vec2 local_goal, PlannerState* state, PlanOutput* out) {
+  const SafetyCheck check(config.check, input.scan);
+  if (config.recovery_enabled) {
+    GuardedCommand g = Guard(check, config.recovery, policy, local_goal, state);
+    out->cmd = g.cmd;
+    out->diagnostics.collision_probability = g.collision_probability;
+    if (g.mode != Mode::kFollow) {
+      out->mode = g.mode;
+      out->diagnostics.reason = std::move(g.reason);
+    }
+    return;
+  }
+  double p = 0.0;
+  robot::Twist cmd = policy;
+  const bool safe = check.MakeSafe(&cmd, &p, common::Rng::DeriveSeed(0x5AFE, state->cycle));
+  out->cmd = safe ? cmd : robot::Twist{};
+  out->diagnostics.collision_probability = p;
+  if (!safe || cmd.v < policy.v - 1e-9) {
+    out->mode = Mode::kSlowDown;
+    out->diagnostics.reason =
+        safe ? "slowed by the collision check" : "no safe command (recovery off): stopped";
+  }
+}
+
 }  // namespace
 
 absl::Status LfhConfig::Validate() const {
@@ -135,6 +212,8 @@ LfhPlanner::LfhPlanner(std::shared_ptr<const nn::Model> model, const LfhConfig& 
   info_.safety = config.speed_modulation;
 }
 
+// One cycle: the path ahead and the local goal, the network's command on the hallucinated
+// corridor, capped, turning in place when far off the path, then speed modulation.
 absl::StatusOr<PlanOutput> LfhPlanner::Plan(const PlanInput& input) const {
   const auto start = std::chrono::steady_clock::now();
   if (absl::Status s = ValidatePlanInput(input); !s.ok()) return s;
@@ -144,25 +223,11 @@ absl::StatusOr<PlanOutput> LfhPlanner::Plan(const PlanInput& input) const {
   PlanOutput out;
   LfhScratch& scratch = ScratchFor(id_, config_);
 
-  // 1. The path ahead: the request's, else planned on a grid from this scan, else straight.
-  std::vector<geometry::Vec2> ahead = PathAhead(input.global_path);
   const geometry::Vec2 goal = WithinReach(input.goal);
-  if (ahead.empty() && config_.plan_locally) {
-    scratch.grid.Clear();
-    scratch.grid.Recentre({0.0, 0.0});
-    scratch.grid.Integrate(geometry::Pose2{}, input.scan.layout, input.scan.ranges.data());
-    absl::StatusOr<std::vector<geometry::Vec2>> planned =
-        scratch.grid_planner.Plan(scratch.grid, {0.0, 0.0}, goal);
-    if (planned.ok()) {
-      ahead = *std::move(planned);
-      out.diagnostics.planned_path = true;
-    }
-  }
-  if (ahead.empty()) ahead = {{0.0, 0.0}, goal};
-  const std::vector<geometry::Vec2> path = CorridorPath(ahead, config_);
+  const std::vector<geometry::Vec2> path = CorridorPath(
+      PathToFollow(config_, input, goal, scratch, &out.diagnostics.planned_path), config_);
   const geometry::Vec2 local_goal = LocalGoalDirection(path, goal, config_.local_goal_distance);
   out.diagnostics.local_goal = local_goal;
-
   if (goal.Norm() <= config_.goal_tolerance) {
     out.mode = Mode::kGoalReached;
     out.diagnostics.reason = "within the goal tolerance";
@@ -174,67 +239,24 @@ absl::StatusOr<PlanOutput> LfhPlanner::Plan(const PlanInput& input) const {
     return out;
   }
 
-  // 2-3. The corridor as the network's scan, and the network's command.
-  robot::Twist policy;
-  const int beams = model_->encoding.lidar.beams;
-  if (config_.hallucinate) {
-    CorridorPoses(path, config_.hallucination.plan.horizon_length_m, &scratch.poses);
-    const hallucination::Plan plan =
-        hallucination::PlanFromPoses(scratch.poses, config_.hallucination.plan);
-    scratch.hallucinator.MostConstrained(plan, &scratch.scan);
-    policy = weights_.Predict(scratch.scan.exits.exit.data(), local_goal, input.velocity,
-                              &scratch.predictor);
-  } else {
-    thread_local std::vector<float> ranges;
-    ranges.assign(beams, static_cast<float>(model_->encoding.lidar.range_max));
-    ScanResampler(model_->encoding.lidar).Resample(input.scan, ranges.data());
-    policy = weights_.Predict(ranges.data(), local_goal, input.velocity, &scratch.predictor);
-  }
+  robot::Twist policy =
+      NetworkCommand(*model_, weights_, config_, input, path, local_goal, scratch);
   if (absl::Status s = CheckNetworkOutput(policy, model_->name); !s.ok()) return s;
   double cap = config_.max_speed;
   if (input.max_speed > 0.0) cap = std::min(cap, input.max_speed);
   policy.v = std::clamp(policy.v * config_.speed_scale, -cap, cap);
 
-  // 4. Turn in place while the path direction is far off the heading (with hysteresis).
   const geometry::Vec2 dir = LocalGoalDirection(path, goal, config_.turn_lookahead);
   const double error = std::atan2(dir.y, dir.x);
-  if (config_.turn_in_place) {
-    if (state->turning && std::abs(error) < config_.turn_exit) state->turning = false;
-    if (!state->turning && std::abs(error) > config_.turn_enter) state->turning = true;
-  }
-  const bool turning = config_.turn_in_place && state->turning;
+  const bool turning = UpdateTurning(config_, error, &*state);
   if (turning) {
     policy = {0.0, std::clamp(config_.turn_gain * error, -config_.turn_speed, config_.turn_speed)};
   }
-
-  // 5-6. Speed modulation against the real scan, and recovery.
   out.cmd = policy;
   out.mode = turning ? Mode::kTurnInPlace : Mode::kFollow;
   if (turning)
     out.diagnostics.reason = absl::StrFormat("path %.0f deg off the heading", error * 180.0 / M_PI);
-  if (config_.speed_modulation) {
-    const SafetyCheck check(config_.check, input.scan);
-    if (config_.recovery_enabled) {
-      GuardedCommand g = Guard(check, config_.recovery, policy, local_goal, &*state);
-      out.cmd = g.cmd;
-      out.diagnostics.collision_probability = g.collision_probability;
-      if (g.mode != Mode::kFollow) {
-        out.mode = g.mode;
-        out.diagnostics.reason = std::move(g.reason);
-      }
-    } else {
-      double p = 0.0;
-      robot::Twist cmd = policy;
-      const bool safe = check.MakeSafe(&cmd, &p, common::Rng::DeriveSeed(0x5AFE, state->cycle));
-      out.cmd = safe ? cmd : robot::Twist{};
-      out.diagnostics.collision_probability = p;
-      if (!safe || cmd.v < policy.v - 1e-9) {
-        out.mode = Mode::kSlowDown;
-        out.diagnostics.reason =
-            safe ? "slowed by the collision check" : "no safe command (recovery off): stopped";
-      }
-    }
-  }
+  if (config_.speed_modulation) ModulateSpeed(config_, input, policy, local_goal, &*state, &out);
   out.state = EncodeState(*state, state_owner_);
   out.diagnostics.compute_us = MicrosSince(start);
   return out;

@@ -29,6 +29,89 @@ void FromVector(const Eigen::VectorXf& v, Repeated* r) {
   for (Eigen::Index i = 0; i < v.size(); ++i) r->Add(v(i));
 }
 
+// The payload's format version and goal encoding, which this code must understand.
+absl::Status CheckHeader(absl::string_view name, const pb::Model& m) {
+  if (m.format_version() != kModelFormatVersion) {
+    return Named(name, absl::StatusCode::kInvalidArgument,
+                 absl::StrCat("model format version ", m.format_version(), " is not supported"));
+  }
+  if (m.input().goal_encoding() != kGoalEncoding) {
+    return Named(name, absl::StatusCode::kInvalidArgument,
+                 absl::StrCat("unknown goal encoding '", m.input().goal_encoding(), "'"));
+  }
+  return absl::OkStatus();
+}
+
+// The network's architecture, each layer checked against its fan-in, activation and sizes.
+absl::StatusOr<nn::Architecture> DecodeArchitecture(absl::string_view name, const pb::Model& m,
+                                                    int inputs) {
+  nn::Architecture arch;
+  arch.inputs = inputs;
+  arch.leaky_slope = m.leaky_slope();
+  arch.layers.clear();
+  int fan_in = arch.inputs;
+  for (int i = 0; i < m.layers_size(); ++i) {
+    const pb::DenseLayer& layer = m.layers(i);
+    if (layer.inputs() != fan_in || layer.units() < 1 || layer.units() > 4096) {
+      return Named(name, absl::StatusCode::kInvalidArgument,
+                   absl::StrCat("layer ", i, " is ", layer.units(), "x", layer.inputs(),
+                                ", expected inputs ", fan_in));
+    }
+    if (layer.activation() < pb::IDENTITY || layer.activation() > pb::TANH) {
+      return Named(name, absl::StatusCode::kInvalidArgument,
+                   absl::StrCat("layer ", i, " has unknown activation"));
+    }
+    if (layer.weights_size() != layer.units() * layer.inputs() ||
+        layer.biases_size() != layer.units()) {
+      return Named(
+          name, absl::StatusCode::kInvalidArgument,
+          absl::StrCat("layer ", i, " has ", layer.weights_size(), " weights and ",
+                       layer.biases_size(), " biases for ", layer.units(), "x", layer.inputs()));
+    }
+    arch.layers.push_back({layer.units(), static_cast<nn::Activation>(layer.activation())});
+    fan_in = layer.units();
+  }
+  if (absl::Status s = arch.Validate(); !s.ok()) {
+    return Named(name, absl::StatusCode::kInvalidArgument, s.message());
+  }
+  return arch;
+}
+
+// Every layer's weights (row-major in the payload) and biases, into 'mlp' (sized to match).
+void CopyWeights(const pb::Model& m, nn::Mlp* mlp) {
+  for (int i = 0; i < m.layers_size(); ++i) {
+    const pb::DenseLayer& layer = m.layers(i);
+    Eigen::MatrixXf& w = mlp->weights()[i];
+    for (int r = 0; r < layer.units(); ++r) {
+      for (int c = 0; c < layer.inputs(); ++c) w(r, c) = layer.weights(r * layer.inputs() + c);
+    }
+    mlp->biases()[i] = ToVector(layer.biases());
+  }
+}
+
+// The training provenance; InvalidArgument for an unknown technique.
+absl::Status DecodeProvenance(absl::string_view name, const pb::Provenance& q, nn::Provenance* p) {
+  p->technique = q.technique() == "most-constrained" ? data::Technique::kMostConstrained
+                                                     : data::Technique::kMinimal;
+  if (q.technique() != "most-constrained" && q.technique() != "minimal") {
+    return Named(name, absl::StatusCode::kInvalidArgument,
+                 absl::StrCat("unknown technique '", q.technique(), "'"));
+  }
+  p->dataset = q.dataset();
+  p->samples = q.samples();
+  p->seed = q.seed();
+  p->epochs = q.epochs();
+  p->best_epoch = q.best_epoch();
+  p->train_loss = q.train_loss();
+  p->val_loss = q.val_loss();
+  p->train_seconds = q.train_seconds();
+  p->threads = q.threads();
+  p->train_samples = q.train_samples();
+  p->val_samples = q.val_samples();
+  p->code_version = q.code_version();
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 std::string EncodeModelPayload(const nn::Model& model) {
@@ -84,88 +167,32 @@ std::string EncodeModelPayload(const nn::Model& model) {
   return m.SerializeAsString();
 }
 
+// Parse, header, input encoding, architecture, weights, normalisation, provenance, then the
+// whole model's validation.
 absl::StatusOr<nn::Model> DecodeModelPayload(absl::string_view name, absl::string_view payload) {
   pb::Model m;
   if (!m.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
     return Named(name, absl::StatusCode::kDataLoss, "model payload does not parse");
   }
-  if (m.format_version() != kModelFormatVersion) {
-    return Named(name, absl::StatusCode::kInvalidArgument,
-                 absl::StrCat("model format version ", m.format_version(), " is not supported"));
-  }
-  if (m.input().goal_encoding() != kGoalEncoding) {
-    return Named(name, absl::StatusCode::kInvalidArgument,
-                 absl::StrCat("unknown goal encoding '", m.input().goal_encoding(), "'"));
-  }
+  if (absl::Status s = CheckHeader(name, m); !s.ok()) return s;
   nn::Model model;
   model.name = m.name();
   const pb::LidarLayout& l = m.input().lidar();
   model.encoding.lidar = {l.beams(),     l.angle_min(), l.angle_increment(),
                           l.range_min(), l.range_max(), {l.mount_x(), l.mount_y(), l.mount_yaw()}};
   model.encoding.use_velocity = m.input().use_velocity();
-  nn::Architecture arch;
-  arch.inputs = model.encoding.size();
-  arch.leaky_slope = m.leaky_slope();
-  arch.layers.clear();
-  int fan_in = arch.inputs;
-  for (int i = 0; i < m.layers_size(); ++i) {
-    const pb::DenseLayer& layer = m.layers(i);
-    if (layer.inputs() != fan_in || layer.units() < 1 || layer.units() > 4096) {
-      return Named(name, absl::StatusCode::kInvalidArgument,
-                   absl::StrCat("layer ", i, " is ", layer.units(), "x", layer.inputs(),
-                                ", expected inputs ", fan_in));
-    }
-    if (layer.activation() < pb::IDENTITY || layer.activation() > pb::TANH) {
-      return Named(name, absl::StatusCode::kInvalidArgument,
-                   absl::StrCat("layer ", i, " has unknown activation"));
-    }
-    if (layer.weights_size() != layer.units() * layer.inputs() ||
-        layer.biases_size() != layer.units()) {
-      return Named(
-          name, absl::StatusCode::kInvalidArgument,
-          absl::StrCat("layer ", i, " has ", layer.weights_size(), " weights and ",
-                       layer.biases_size(), " biases for ", layer.units(), "x", layer.inputs()));
-    }
-    arch.layers.push_back({layer.units(), static_cast<nn::Activation>(layer.activation())});
-    fan_in = layer.units();
-  }
-  if (absl::Status s = arch.Validate(); !s.ok()) {
-    return Named(name, absl::StatusCode::kInvalidArgument, s.message());
-  }
-  model.mlp = nn::Mlp(arch);
-  for (int i = 0; i < m.layers_size(); ++i) {
-    const pb::DenseLayer& layer = m.layers(i);
-    Eigen::MatrixXf& w = model.mlp.weights()[i];
-    for (int r = 0; r < layer.units(); ++r) {
-      for (int c = 0; c < layer.inputs(); ++c) w(r, c) = layer.weights(r * layer.inputs() + c);
-    }
-    model.mlp.biases()[i] = ToVector(layer.biases());
-  }
+  absl::StatusOr<nn::Architecture> arch = DecodeArchitecture(name, m, model.encoding.size());
+  if (!arch.ok()) return arch.status();
+  model.mlp = nn::Mlp(*arch);
+  CopyWeights(m, &model.mlp);
   const pb::Normalization& n = m.normalization();
   model.input_mean = ToVector(n.input_mean());
   model.input_std = ToVector(n.input_std());
   model.output_mean = ToVector(n.output_mean());
   model.output_std = ToVector(n.output_std());
-  const pb::Provenance& q = m.provenance();
-  nn::Provenance& p = model.provenance;
-  p.technique = q.technique() == "most-constrained" ? data::Technique::kMostConstrained
-                                                    : data::Technique::kMinimal;
-  if (q.technique() != "most-constrained" && q.technique() != "minimal") {
-    return Named(name, absl::StatusCode::kInvalidArgument,
-                 absl::StrCat("unknown technique '", q.technique(), "'"));
+  if (absl::Status s = DecodeProvenance(name, m.provenance(), &model.provenance); !s.ok()) {
+    return s;
   }
-  p.dataset = q.dataset();
-  p.samples = q.samples();
-  p.seed = q.seed();
-  p.epochs = q.epochs();
-  p.best_epoch = q.best_epoch();
-  p.train_loss = q.train_loss();
-  p.val_loss = q.val_loss();
-  p.train_seconds = q.train_seconds();
-  p.threads = q.threads();
-  p.train_samples = q.train_samples();
-  p.val_samples = q.val_samples();
-  p.code_version = q.code_version();
   if (absl::Status s = model.Validate(); !s.ok()) {
     return Named(name, absl::StatusCode::kInvalidArgument, s.message());
   }
