@@ -149,5 +149,7 @@ mirage_library(eval
   SOURCES
     eval/closed_loop.cc
     eval/evaluation.cc
+    eval/link_loop.cc
     eval/trajectory_replay.cc
-  DEPS mirage::sim mirage::navigation mirage::planner_api Threads::Threads)
+  DEPS mirage::sim mirage::navigation mirage::planner_api mirage::remote absl::synchronization
+       Threads::Threads)

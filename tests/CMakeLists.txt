@@ -276,3 +276,4 @@ mirage_test(command_schedule_test core/remote/command_schedule_test.cc DEPS mira
 mirage_test(rtt_estimator_test core/remote/rtt_estimator_test.cc DEPS mirage::remote)
 mirage_test(onboard_check_test core/remote/onboard_check_test.cc DEPS mirage::remote)
 mirage_test(horizon_client_test core/remote/horizon_client_test.cc DEPS mirage::remote)
+mirage_test(link_loop_test core/eval/link_loop_test.cc DEPS mirage::eval mirage::dwa)

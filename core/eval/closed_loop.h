@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/eval/link_loop.h"
 #include "core/navigation/navigator.h"
 #include "core/planning/planner.h"
 #include "core/sim/barn_world.h"
@@ -19,6 +20,7 @@ struct ClosedLoopConfig {
   navigation::NavigatorConfig navigator;
   bool global_path = true;  // send the navigator's path in each request (else the goal only)
   double max_speed = 0.0;   // PlanInput::max_speed, m/s (0: the planner's own)
+  LinkSimConfig link;       // between the robot and the planner (none: called in the loop)
 };
 
 // The number of planning::Mode values (RunRecord::mode_counts is indexed by the enum).
@@ -40,6 +42,7 @@ struct RunRecord {
   int stuck_cycles = 0;      // cycles on which the navigator reported no progress
   int stuck_events = 0;      // times the navigator went from making progress to stuck
   int no_path_cycles = 0;    // cycles on which the navigator had no global path
+  LinkStats link;            // what the link did (all zero without one)
 };
 
 // Runs 'planner' from the world's start to its goal with the simulator seeded by 'seed'. Every
@@ -48,7 +51,8 @@ struct RunRecord {
 // path transformed, the measured velocity, the previous cycle's state bytes) and the command
 // goes to the robot. A failed Plan() (or a non-finite command) is counted, stops the robot that
 // cycle and clears the state bytes (the next request starts afresh). A stuck navigator is only
-// counted: recovery is the planner's job.
+// counted: recovery is the planner's job. With a link (config.link), the requests and answers
+// cross it in simulation time as the robot bridge's would (link_loop.h).
 RunRecord RunClosedLoop(const sim::BarnWorld& world, const planning::Planner& planner,
                         const ClosedLoopConfig& config, uint64_t seed);
 

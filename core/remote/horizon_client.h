@@ -16,12 +16,12 @@
 namespace mirage::remote {
 
 struct HorizonClientConfig {
-  double period_s = 0.05;        // the robot's control period: commands change once per period
-  int horizon_steps = 10;        // commands asked of each answer (0.5 s at 20 Hz)
-  int max_in_flight = 4;         // requests outstanding at once
-  double initial_rtt_s = 0.1;    // the round-trip estimate before the first answer
-  double rtt_deviations = 2.0;   // planned round trip: mean + this many mean deviations
-  planning::SafetyConfig check;  // the robot's own check of every command (always on)
+  double period_s = 0.05;       // the robot's control period: commands change once per period
+  int horizon_steps = 10;       // commands asked of each answer (0.5 s at 20 Hz)
+  int max_in_flight = 4;        // requests outstanding at once
+  double initial_rtt_s = 0.1;   // the round-trip estimate before the first answer
+  double rtt_deviations = 2.0;  // planned round trip: mean + this many mean deviations
+  planning::SafetyConfig check = OnboardCheckConfig();  // the robot's check (always on)
   // InvalidArgument naming the field unless the period and horizon are within PlanAhead's
   // bounds, max_in_flight is 1 to 64, the round-trip settings are finite and >= 0 (initial at
   // most 10 s) and the check is valid.

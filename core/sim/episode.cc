@@ -58,13 +58,15 @@ void Episode::Finish(bool success, bool collision, bool timeout) {
   }
 }
 
-void Episode::Step(const robot::Twist& command) {
+void Episode::Step(const robot::Twist& command) { Step(command, 0, command); }
+
+void Episode::Step(const robot::Twist& before, int switch_substep, const robot::Twist& command) {
   if (done_) return;
   Observe();  // this step's scan is drawn whether or not the caller looked at it
   observed_ = false;
   ++result_.steps;
   for (int k = 0; k < config_.substeps; ++k) {
-    robot_->Step(command, dt_);
+    robot_->Step(k < switch_substep ? before : command, dt_);
     t_ += dt_;
     const geometry::Pose2 p = robot_->TruePose();
     result_.trajectory.push_back({t_, p.x, p.y, p.yaw});

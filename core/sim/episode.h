@@ -93,6 +93,12 @@ class Episode {
   // for contact and the goal) and ends the run on success, collision or timeout. Does nothing
   // once done().
   void Step(const robot::Twist& command);
+  // The same, but the robot goes on with 'before' for the first 'switch_substep' sub-steps
+  // (a command that arrives during the period: a planner across a link).
+  void Step(const robot::Twist& before, int switch_substep, const robot::Twist& command);
+  // Sub-steps per control period and their length, seconds.
+  int substeps() const { return config_.substeps; }
+  double substep_s() const { return dt_; }
 
   bool done() const { return done_; }
   // The outcome once done(); before that the steps and trajectory so far (every sub-step).

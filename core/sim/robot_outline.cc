@@ -61,6 +61,8 @@ absl::StatusOr<OutlineKind> ParseOutlineKind(absl::string_view name) {
                    ": one of jackal (chassis and wheels), chassis, fenders"));
 }
 
+RobotOutline JackalOutline(OutlineKind kind) { return JackalOutline(kind, JackalConfig{}); }
+
 RobotOutline JackalOutline(OutlineKind kind, const JackalConfig& jackal) {
   RobotOutline outline;
   outline.parts.push_back({"chassis", 0.0, 0.0, jackal.chassis_length, jackal.chassis_width});

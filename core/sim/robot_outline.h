@@ -52,7 +52,10 @@ absl::StatusOr<OutlineKind> ParseOutlineKind(absl::string_view name);
 
 // The Jackal's plan-view outline of 'kind' from its dimensions (the physics model's geometry
 // in plan view: the wheels are their cylinders' 2r x width rectangles).
-RobotOutline JackalOutline(OutlineKind kind, const JackalConfig& jackal = {});
+RobotOutline JackalOutline(OutlineKind kind, const JackalConfig& jackal);
+// The same for the default JackalConfig (no temporary at the call: GCC 12 mistakes one in a
+// default member initializer for a dangling pointer once the constructor is inlined).
+RobotOutline JackalOutline(OutlineKind kind);
 
 // The index of the first part (in 'outline.parts' order) that touches a disc of 'obstacles'
 // with the robot at 'pose', or -1 when none does.

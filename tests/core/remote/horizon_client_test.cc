@@ -132,8 +132,10 @@ TEST(HorizonClientTest, TheOnboardCheckSlowsAFullSpeedHorizonAtAWall) {
   }
   const Play p = client.PlayAt(0.1, wall, 1);
   EXPECT_TRUE(p.from_horizon);
-  EXPECT_NE(p.checked.verdict, Verdict::kPassed);
-  EXPECT_LT(p.cmd.v, 1.0);
+  // 0.3 s at 2 m/s would put the front (0.24 m ahead with the margin) into the wall at 0.6 m.
+  EXPECT_EQ(p.checked.verdict, Verdict::kSlowed);
+  EXPECT_LT(0.24 + 0.3 * p.cmd.v, 0.6);
+  EXPECT_GT(p.cmd.v, 0.5);
 }
 
 TEST(HorizonClientTest, ResetForgetsTheHorizonAndTheState) {
