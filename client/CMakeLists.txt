@@ -31,6 +31,7 @@ mirage_library(commands
     commands/common_options.cc
     commands/eval_command.cc
     commands/eval_report.cc
+    commands/link_options.cc
     commands/hallucinate_command.cc
     commands/hallucinate_online.cc
     commands/inspect_command.cc

@@ -280,6 +280,9 @@ int RunEval(const EvalOptions& o) {
       proto_convert::LoadNavigationConfig(o.navigation_config, config.navigator);
   if (!navigator.ok()) return ReportError("eval", navigator.status());
   config.navigator = *navigator;
+  if (absl::Status s = ApplyLinkOptions(o.link, &config.link); !s.ok()) {
+    return ReportError("eval", s);
+  }
   for (const absl::Status& s : {config.episode.Validate(), config.navigator.Validate()}) {
     if (!s.ok()) return ReportError("eval", s);
   }
@@ -379,6 +382,7 @@ void RegisterEval(CLI::App* app, int* exit_code) {
                     "Draw pictures/world_NNN.png (default: when at most 20 worlds)");
   cmd->add_flag("--no-pictures", options->no_pictures, "Draw no pictures")->excludes(pictures);
   cmd->add_flag("--quiet,-q", options->quiet, "No progress on stderr");
+  AddLinkOptions(cmd, &options->link);
   cmd->callback([options, exit_code] { *exit_code = RunEval(*options); });
 }
 

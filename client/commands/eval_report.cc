@@ -31,16 +31,21 @@ absl::Status WriteRunsCsv(const std::string& path, const std::vector<eval::RunRe
   std::string csv =
       "world,seed,success,collision,timeout,time,score,score_4_8,path_length,plan_errors,"
       "follow,turn_in_place,slow_down,recovery,goal_reached,compute_us_p50,compute_us_p99,"
-      "cycles,stuck_events,stuck_cycles,no_path_cycles\n";
+      "cycles,stuck_events,stuck_cycles,no_path_cycles,link_requests,link_lost,link_late,"
+      "link_dropped,horizon_stops,onboard_slowed,onboard_stopped,rtt_p50_ms\n";
   for (const eval::RunRecord& r : runs) {
     absl::StrAppend(
         &csv, absl::StrFormat(
-                  "%d,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.4f,%d,%d,%d,%d,%d,%d,%.1f,%.1f,%d,%d,%d,%d\n",
+                  "%d,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.4f,%d,%d,%d,%d,%d,%d,%.1f,%.1f,%d,%d,%d,%d,",
                   r.world, r.seed, r.result.success, r.result.collision, r.result.timeout,
                   r.result.time, r.result.score, r.result.score_4_8, r.path_length, r.plan_errors,
                   r.mode_counts[0], r.mode_counts[1], r.mode_counts[2], r.mode_counts[3],
                   r.mode_counts[4], r.compute_us_p50, r.compute_us_p99, r.cycles, r.stuck_events,
                   r.stuck_cycles, r.no_path_cycles));
+    const eval::LinkStats& l = r.link;
+    absl::StrAppend(
+        &csv, absl::StrFormat("%d,%d,%d,%d,%d,%d,%d,%.1f\n", l.requests, l.lost, l.late, l.dropped,
+                              l.horizon_stops, l.onboard_slowed, l.onboard_stopped, l.rtt_p50_ms));
   }
   return common::WriteFileAtomically(path, csv);
 }

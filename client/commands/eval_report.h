@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "client/commands/link_options.h"
 #include "core/eval/evaluation.h"
 #include "core/planning/planner.h"
 #include "proto/convert/sim_model.h"
@@ -29,6 +30,7 @@ struct EvalOptions {
   bool no_global_path = false;
   double max_speed = 0.0;
   proto_convert::SimModelOptions sim_model;  // --sim, --outline, --physics-config
+  LinkOptions link;                          // --link-*: a simulated link to the planner
   bool pictures = false;                     // always draw pictures
   bool no_pictures = false;  // never (neither: when at most kAutoPictureWorlds worlds)
   bool quiet = false;
