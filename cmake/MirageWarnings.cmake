@@ -10,6 +10,13 @@ function(mirage_set_warnings target)
   if(MIRAGE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # Clang checks the locking annotations (ABSL_GUARDED_BY, ABSL_EXCLUSIVE_LOCKS_REQUIRED, ...
+    # on absl::Mutex): a guarded member touched without its lock fails the build, with or
+    # without MIRAGE_WERROR (the sanitize preset builds with clang and without it). GCC has no
+    # such analysis.
+    target_compile_options(${target} PRIVATE -Wthread-safety -Werror=thread-safety)
+  endif()
 endfunction()
 
 # mirage_library(<name> SOURCES ... DEPS ...): a module library with alias mirage::<name>.

@@ -9,13 +9,17 @@
 #   build    Debian's dev packages; compiles mirage-server, mirage-bridge and the mirage CLI
 #            (no ROS, tests, benchmarks or fuzzers; -march=x86-64-v3 so the binaries run on any
 #            AVX2 machine, not only the build machine).
-#   runtime  bookworm-slim + the runtime libraries only, a non-root user. Shared by both images,
-#            so its layer is stored once.
-#   server   mirage-server, the mirage CLI (its `health` command is the HEALTHCHECK) and the
-#            shipped models, listening on 0.0.0.0:50051 (gRPC) and 0.0.0.0:9464 (/metrics).
-#   bridge   mirage-bridge and the mirage CLI. The BARN worlds (the repository's data/barn)
-#            are not in this image: mount them at /data/barn (docs/containers.md), or build
-#            docker/bridge-barn.Dockerfile on top.
+#   runtime-base  bookworm-slim + the libraries every binary links (gRPC, protobuf, spdlog), a
+#            non-root user. Shared by both images, so its layers are stored once.
+#   runtime  runtime-base + cairo and a font: the mirage CLI's pictures.
+#   server   (runtime) mirage-server, the mirage CLI (its `health` command is the HEALTHCHECK;
+#            `mirage render` draws pictures) and the shipped models, listening on 0.0.0.0:50051
+#            (gRPC) and 0.0.0.0:9464 (/metrics).
+#   bridge   (runtime-base) mirage-bridge alone: the robot's image carries no cairo and no
+#            fonts; a run's picture is drawn from its trajectory by `mirage render --trajectory`
+#            (the server image's CLI, or any other). The BARN worlds (the repository's
+#            data/barn) are not in this image: mount them at /data/barn (docs/containers.md), or
+#            build docker/bridge-barn.Dockerfile on top.
 # docs/containers.md explains every choice.
 
 ARG DEBIAN_IMAGE=debian:bookworm-slim
@@ -75,20 +79,27 @@ RUN --mount=type=cache,target=/root/.cache/ccache \
  && rm -rf build/image
 
 # ---------------------------------------------------------------------------------------------
-FROM ${DEBIAN_IMAGE} AS runtime
+FROM ${DEBIAN_IMAGE} AS runtime-base
 ARG DEBIAN_FRONTEND=noninteractive
-# The shared libraries the binaries link (ldd), by their Debian runtime package names:
+# The shared libraries every binary links (ldd), by their Debian runtime package names:
 #   gRPC (libgrpc++1.51 -> libgrpc29, libabsl20220623, libre2-9, libc-ares2, libssl3),
-#   protobuf (libprotobuf32), spdlog (libspdlog1.10 -> libfmt9), cairo (libcairo2: the bridge's
-#   and the CLI's pictures) and the font the pictures' text uses (fonts-dejavu-core).
+#   protobuf (libprotobuf32) and spdlog (libspdlog1.10 -> libfmt9).
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libgrpc++1.51 libprotobuf32 libspdlog1.10 libcairo2 fonts-dejavu-core \
+      libgrpc++1.51 libprotobuf32 libspdlog1.10 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --user-group --home-dir /nonexistent --no-create-home \
       --shell /usr/sbin/nologin mirage
 LABEL org.opencontainers.image.title="mirage" \
       org.opencontainers.image.description="Mirage: hallucination-trained local planners over gRPC"
+
+# ---------------------------------------------------------------------------------------------
+FROM runtime-base AS runtime
+ARG DEBIAN_FRONTEND=noninteractive
+# The mirage CLI's pictures: cairo (libcairo2) and the font their text uses (fonts-dejavu-core).
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends libcairo2 fonts-dejavu-core \
+ && rm -rf /var/lib/apt/lists/*
 
 # ---------------------------------------------------------------------------------------------
 FROM runtime AS server
@@ -109,13 +120,13 @@ STOPSIGNAL SIGTERM
 ENTRYPOINT ["mirage-server", "--config", "/etc/mirage/server.textproto"]
 
 # ---------------------------------------------------------------------------------------------
-FROM runtime AS bridge
-COPY --from=build /out/mirage-bridge /out/mirage /usr/local/bin/
+FROM runtime-base AS bridge
+COPY --from=build /out/mirage-bridge /usr/local/bin/
 # The simulated robot reads $MIRAGE_BARN_DIR/worlds/world_NNN.txt and
 # $MIRAGE_BARN_DIR/containment_walls.txt: mount the BARN folder at /data/barn (read-only).
 ENV MIRAGE_BARN_DIR=/data/barn
-# /out: trajectories and pictures (--trajectory /out/..., --picture /out/...); owned by the
-# non-root user so that a fresh named volume mounted there is writable.
+# /out: trajectories (--trajectory /out/...); owned by the non-root user so that a fresh named
+# volume mounted there is writable.
 RUN mkdir -p /data /out && chown mirage:mirage /out
 USER mirage:mirage
 WORKDIR /out

@@ -7,6 +7,10 @@
 #   docker compose -f docker/compose.yaml down -v
 #
 # (podman-compose takes the same commands; tests/containers/containers_test.sh runs them.)
+# The run's picture, from its trajectory in the bridge-out volume, by the server image's CLI:
+#   docker run --rm --entrypoint mirage -v mirage_bridge-out:/out \
+#     -v "$PWD/data/barn:/data/barn:ro" localhost/mirage-server:latest render \
+#     --trajectory /out/bridge.csv --world /data/barn/worlds/world_001.txt -o /out/bridge.png
 # The BARN worlds: MIRAGE_BARN_DIR names the folder (default the repository's data/barn),
 # mounted read-only at /data/barn in the bridge.
 # Ports are published on 127.0.0.1 only: gRPC 50051-50053, metrics 9464-9466 (MIRAGE_GRPC_PORT_N
@@ -71,7 +75,6 @@ services:
       - --server=server-1:50051,server-2:50051,server-3:50051
       - --real-time
       - --trajectory=/out/bridge.csv
-      - --picture=/out/bridge.png
     volumes:
       - ${MIRAGE_BARN_DIR:-../data/barn}:/data/barn:ro
       - bridge-out:/out

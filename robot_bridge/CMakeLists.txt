@@ -17,21 +17,25 @@ mirage_library(robot_bridge_link
     planner_link.cc
     replica_set.cc
     stream_session.cc
-  DEPS mirage::service_client mirage::grpc_api absl::status absl::statusor absl::strings)
+  DEPS mirage::service_client mirage::grpc_api absl::status absl::statusor absl::strings
+       absl::synchronization absl::time)
 
 # The simulated robot: the built-in 2-D simulator on a BARN world as a RobotBackend.
 mirage_library(robot_bridge_sim
   SOURCES
     sim_robot.cc
-  DEPS mirage::sim mirage::planner_api absl::status absl::statusor absl::strings Threads::Threads)
+  DEPS mirage::sim mirage::planner_api absl::status absl::statusor absl::strings
+       absl::synchronization absl::time Threads::Threads)
 
 # The ROS 1 robot backend and mirage-ros-sim, when ROS is found (MIRAGE_WITH_ROS).
 add_subdirectory(ros)
 
-# mirage-bridge: the simulated robot always, ROS 1 when it was built.
-add_executable(mirage-bridge bridge_main.cc)
+# mirage-bridge: the simulated robot always, ROS 1 when it was built. bridge_app.cc is the
+# process (BridgeApp), bridge_main.cc its flags. The robot's binary draws no pictures (no Cairo):
+# `mirage render --trajectory` draws a run from its trajectory file.
+add_executable(mirage-bridge bridge_main.cc bridge_app.cc)
 target_link_libraries(mirage-bridge PRIVATE mirage::robot_bridge_core mirage::robot_bridge_link
-                                            mirage::robot_bridge_sim mirage::render CLI11::CLI11)
+                                            mirage::robot_bridge_sim CLI11::CLI11)
 if(TARGET mirage_robot_bridge_ros)
   target_link_libraries(mirage-bridge PRIVATE mirage::robot_bridge_ros)
 endif()

@@ -2,6 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -105,17 +108,41 @@ void ControlLoop::BuildRequest(const ScanReading& scan, const OdometryReading& o
   proto_convert::ToPlanRequest(config_.policy, input_, &request_);
 }
 
+// A cycle is a pipeline of stages; each one that ends the cycle early has set the report (and
+// sent the zero command) itself.
 const CycleReport& ControlLoop::RunCycle() {
+  const double t = BeginCycle();
+  const std::optional<GoalReading> goal = robot_->LatestGoal();
+  if (!TrackGoal(goal)) return report_;
+  const std::optional<ScanReading> scan = robot_->LatestScan();
+  const std::optional<OdometryReading> odom = robot_->LatestOdometry();
+  if (const std::string fault = SensorFault(t, scan, odom); !fault.empty()) {
+    Halt(CycleState::kStopped, fault);
+    return report_;
+  }
+  const navigation::NavigationStatus& nav =
+      navigator_.Update(t, odom->pose, scan->scan.layout, scan->scan.ranges.data());
+  if (StopAtGoal(nav)) return report_;
+  BuildRequest(*scan, *odom, nav, goal->goal);
+  v1::PlanResponse response;
+  if (!RequestPlan(&response)) return report_;
+  Drive(response, *odom);
+  return report_;
+}
+
+double ControlLoop::BeginCycle() {
   const double t = robot_->Now();
   report_ = CycleReport{};
   report_.cycle = stats_.cycles++;
   report_.t = t;
   report_.wall_s = SteadySeconds() - start_wall_;
+  return t;
+}
 
-  const std::optional<GoalReading> goal = robot_->LatestGoal();
+bool ControlLoop::TrackGoal(const std::optional<GoalReading>& goal) {
   if (!goal.has_value()) {
     Halt(CycleState::kWaitingForGoal, "");
-    return report_;
+    return false;
   }
   if (goal->sequence != goal_sequence_) {
     goal_sequence_ = goal->sequence;
@@ -125,76 +152,75 @@ const CycleReport& ControlLoop::RunCycle() {
     logging::Info("new goal",
                   {{"sequence", goal->sequence}, {"x", goal->goal.x}, {"y", goal->goal.y}});
   }
-  const std::optional<ScanReading> scan = robot_->LatestScan();
-  const std::optional<OdometryReading> odom = robot_->LatestOdometry();
-  if (!scan.has_value()) {
-    Halt(CycleState::kStopped, "no scan yet");
-    return report_;
-  }
-  if (!odom.has_value()) {
-    Halt(CycleState::kStopped, "no odometry yet");
-    return report_;
-  }
+  return true;
+}
+
+std::string ControlLoop::SensorFault(double t, const std::optional<ScanReading>& scan,
+                                     const std::optional<OdometryReading>& odom) const {
+  if (!scan.has_value()) return "no scan yet";
+  if (!odom.has_value()) return "no odometry yet";
   if (t - scan->stamp > config_.scan_timeout_s) {
-    Halt(CycleState::kStopped, absl::StrFormat("scan stale (%.3f s old)", t - scan->stamp));
-    return report_;
+    return absl::StrFormat("scan stale (%.3f s old)", t - scan->stamp);
   }
   if (t - odom->stamp > config_.odom_timeout_s) {
-    Halt(CycleState::kStopped, absl::StrFormat("odometry stale (%.3f s old)", t - odom->stamp));
-    return report_;
+    return absl::StrFormat("odometry stale (%.3f s old)", t - odom->stamp);
   }
   if (static_cast<int>(scan->scan.ranges.size()) != scan->scan.layout.beams) {
-    Halt(CycleState::kStopped, "scan has the wrong number of ranges");
-    return report_;
+    return "scan has the wrong number of ranges";
   }
+  return "";
+}
 
-  const navigation::NavigationStatus& nav =
-      navigator_.Update(t, odom->pose, scan->scan.layout, scan->scan.ranges.data());
-  if (nav.goal_reached) {
-    if (!goal_reported_) {
-      robot_->ReportGoalReached(goal_sequence_);
-      goal_reported_ = true;
-      stats_.goal_reached = true;
-    }
-    Halt(CycleState::kGoalReached, "");
-    return report_;
+bool ControlLoop::StopAtGoal(const navigation::NavigationStatus& nav) {
+  if (!nav.goal_reached) return false;
+  if (!goal_reported_) {
+    robot_->ReportGoalReached(goal_sequence_);
+    goal_reported_ = true;
+    stats_.goal_reached = true;
   }
+  Halt(CycleState::kGoalReached, "");
+  return true;
+}
 
-  BuildRequest(*scan, *odom, nav, goal->goal);
+bool ControlLoop::RequestPlan(v1::PlanResponse* response) {
   const auto sent = std::chrono::steady_clock::now();
   const auto deadline =
       sent + std::chrono::microseconds(static_cast<int64_t>(config_.request_deadline_s() * 1e6));
-  absl::StatusOr<v1::PlanResponse> response = link_->Plan(request_, deadline);
+  absl::StatusOr<v1::PlanResponse> answer = link_->Plan(request_, deadline);
   report_.request_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
-  if (!response.ok()) {
+  if (!answer.ok()) {
     ++stats_.request_errors;
     Halt(CycleState::kStopped,
-         absl::StrCat("server: ", absl::StatusCodeToString(response.status().code()), " (",
-                      response.status().message(), ")"));
-    return report_;
+         absl::StrCat("server: ", absl::StatusCodeToString(answer.status().code()), " (",
+                      answer.status().message(), ")"));
+    return false;
   }
-  const double v = response->cmd().v(), w = response->cmd().w();
+  *response = *std::move(answer);
+  return true;
+}
+
+void ControlLoop::Drive(const v1::PlanResponse& response, const OdometryReading& odom) {
+  const double v = response.cmd().v(), w = response.cmd().w();
   if (!std::isfinite(v) || !std::isfinite(w)) {
     Halt(CycleState::kStopped, absl::StrFormat("non-finite command (%g, %g)", v, w));
-    return report_;
+    return;
   }
   // Within the bounds, and reachable from the measured velocity in one period.
-  report_.command = config_.limits.Step(odom->velocity, robot::Twist{v, w}, config_.period());
+  report_.command = config_.limits.Step(odom.velocity, robot::Twist{v, w}, config_.period());
   report_.state = CycleState::kDriving;
   request_ms_.Record(report_.request_ms);
-  report_.mode = response->mode();
+  report_.mode = response.mode();
   report_.server = link_->last_server();
-  state_ = response->planner_state();
+  state_ = response.planner_state();
   robot_->SendCommand(report_.command);
   ++stats_.driving;
   if (stopped_ || last_reason_ != "driving") {
     logging::Info(stopped_ ? "resumed" : "driving",
-                  {{"t", t}, {"server", report_.server}, {"policy", config_.policy}});
+                  {{"t", report_.t}, {"server", report_.server}, {"policy", config_.policy}});
     last_reason_ = "driving";
   }
   stopped_ = false;
-  return report_;
 }
 
 absl::Status ControlLoop::Run(const std::atomic<bool>& stop, const Observer& observer) {

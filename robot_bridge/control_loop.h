@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "absl/status/status.h"
@@ -108,6 +109,23 @@ class ControlLoop {
   const LatencyHistogram& request_ms() const { return request_ms_; }
 
  private:
+  // RunCycle's stages, in order. Each that returns false (or a fault) has halted the robot
+  // and filled the report: the cycle ends there.
+  // A fresh report at the robot's current time, which it returns.
+  double BeginCycle();
+  // No goal: waiting. A new goal (sequence): to the navigator, the planner state cleared.
+  bool TrackGoal(const std::optional<GoalReading>& goal);
+  // Why the readings cannot be planned on at robot time 't' (missing, stale, malformed);
+  // empty when they can.
+  std::string SensorFault(double t, const std::optional<ScanReading>& scan,
+                          const std::optional<OdometryReading>& odom) const;
+  // Within the goal's tolerance: reported once per goal, zero command; true then.
+  bool StopAtGoal(const navigation::NavigationStatus& nav);
+  // request_ to a server within the deadline; false (a stop) on any error.
+  bool RequestPlan(v1::PlanResponse* response);
+  // The answer's command within the bridge's limits to the motors (a stop when not finite).
+  void Drive(const v1::PlanResponse& response, const OdometryReading& odom);
+
   // Zero command with 'state' (and 'reason' when stopped).
   void Halt(CycleState state, const std::string& reason);
   void BuildRequest(const ScanReading& scan, const OdometryReading& odom,

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
 
 namespace mirage::robot_bridge {
 
@@ -86,21 +87,19 @@ double SimRobot::Now() {
 }
 
 bool SimRobot::stop_requested() {
-  std::lock_guard<std::mutex> lock(stop_mutex_);
+  absl::MutexLock lock(&stop_mutex_);
   return stop_;
 }
 
 void SimRobot::RequestStop() {
-  {
-    std::lock_guard<std::mutex> lock(stop_mutex_);
-    stop_ = true;
-  }
-  stop_cv_.notify_all();
+  absl::MutexLock lock(&stop_mutex_);
+  stop_ = true;  // a SleepUntil waiting on it wakes as the lock is released
 }
 
 bool SimRobot::SleepUntil(std::chrono::steady_clock::time_point when) {
-  std::unique_lock<std::mutex> lock(stop_mutex_);
-  return !stop_cv_.wait_until(lock, when, [this] { return stop_; });
+  absl::MutexLock lock(&stop_mutex_);
+  return !stop_mutex_.AwaitWithTimeout(absl::Condition(&stop_),
+                                       absl::FromChrono(when - std::chrono::steady_clock::now()));
 }
 
 absl::Status SimRobot::WaitUntil(double t) {

@@ -2,15 +2,15 @@
 #define MIRAGE_ROBOT_BRIDGE_SIM_ROBOT_H_
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/episode.h"
 #include "robot_bridge/robot_backend.h"
@@ -73,7 +73,7 @@ class SimRobot : public RobotBackend {
   bool Finished() const override { return episode_.done(); }
 
   // Thread-safe: a WaitUntil in progress (or the next one) returns Cancelled.
-  void RequestStop();
+  void RequestStop() ABSL_LOCKS_EXCLUDED(stop_mutex_);
 
   // The episode's outcome once Finished(); before that the steps and trajectory so far.
   const sim::EpisodeResult& result() const { return episode_.result(); }
@@ -93,8 +93,8 @@ class SimRobot : public RobotBackend {
   std::chrono::steady_clock::time_point WallAt(double sim_t);
   void CatchUp();
   // Sleeps until 'when' unless RequestStop() is called; false when stopped.
-  bool SleepUntil(std::chrono::steady_clock::time_point when);
-  bool stop_requested();
+  bool SleepUntil(std::chrono::steady_clock::time_point when) ABSL_LOCKS_EXCLUDED(stop_mutex_);
+  bool stop_requested() ABSL_LOCKS_EXCLUDED(stop_mutex_);
 
   SimRobotOptions options_;
   sim::Episode episode_;
@@ -104,9 +104,8 @@ class SimRobot : public RobotBackend {
   uint64_t goal_reached_sequence_ = 0;
   std::optional<std::chrono::steady_clock::time_point> wall_origin_;  // real time: sim t = 0
 
-  std::mutex stop_mutex_;
-  std::condition_variable stop_cv_;
-  bool stop_ = false;  // guarded by stop_mutex_
+  absl::Mutex stop_mutex_;  // waited on (Await) by SleepUntil
+  bool stop_ ABSL_GUARDED_BY(stop_mutex_) = false;
 };
 
 }  // namespace mirage::robot_bridge

@@ -4,10 +4,10 @@
 #include <grpcpp/grpcpp.h>
 
 #include <chrono>
-#include <condition_variable>
 #include <memory>
-#include <mutex>
 
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
 
 namespace mirage::robot_bridge {
@@ -31,12 +31,13 @@ class SessionCount {
   };
 
   // True once none is left; false if 'timeout' passed first.
-  bool WaitForNone(std::chrono::milliseconds timeout);
+  bool WaitForNone(std::chrono::milliseconds timeout) ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  int live_ = 0;
+  bool None() const ABSL_SHARED_LOCKS_REQUIRED(mutex_) { return live_ == 0; }
+
+  absl::Mutex mutex_;
+  int live_ ABSL_GUARDED_BY(mutex_) = 0;
 };
 
 // One PlanStream call on gRPC's callback API: a request written per cycle and its response
@@ -60,33 +61,41 @@ class StreamSession final : public grpc::ClientBidiReactor<v1::PlanRequest, v1::
   // Writes 'request' and waits for its response until 'deadline'. After kTimedOut the session
   // must be closed; after kEnded, status() is the stream's.
   Outcome Exchange(const v1::PlanRequest& request, Clock::time_point deadline,
-                   v1::PlanResponse* response);
+                   v1::PlanResponse* response) ABSL_LOCKS_EXCLUDED(mutex_);
   // Cancels the call if it still runs and lets go of it; Exchange() ends at once after this.
   void Close();
 
-  grpc::Status status() const;
+  grpc::Status status() const ABSL_LOCKS_EXCLUDED(mutex_);
 
-  void OnWriteDone(bool ok) override;
-  void OnReadDone(bool ok) override;
-  void OnDone(const grpc::Status& status) override;
+  void OnWriteDone(bool ok) override ABSL_LOCKS_EXCLUDED(mutex_);
+  void OnReadDone(bool ok) override ABSL_LOCKS_EXCLUDED(mutex_);
+  void OnDone(const grpc::Status& status) override ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
   explicit StreamSession(std::shared_ptr<SessionCount> count);
   void Release();  // removes the hold once
 
+  // Exchange's waits: true once 'ready' holds, false if 'deadline' passed first.
+  bool AwaitUntil(bool (StreamSession::*ready)() const, Clock::time_point deadline)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  bool Idle() const ABSL_SHARED_LOCKS_REQUIRED(mutex_) { return !write_pending_ && !read_pending_; }
+  bool ReadDone() const ABSL_SHARED_LOCKS_REQUIRED(mutex_) { return !read_pending_; }
+  bool Done() const ABSL_SHARED_LOCKS_REQUIRED(mutex_) { return done_; }
+
   SessionCount::Member counted_;  // first, so destroyed last: after the context
   grpc::ClientContext context_;
-  mutable std::mutex mutex_;
-  std::condition_variable changed_;
-  v1::PlanRequest request_;    // the message being written
-  v1::PlanResponse response_;  // the message being read
-  bool write_pending_ = false;
-  bool read_pending_ = false;
-  bool read_ok_ = false;
-  bool done_ = false;
-  bool released_ = false;  // the hold is gone: no more operations may start
-  grpc::Status status_;
-  std::shared_ptr<StreamSession> self_;  // held by the call until OnDone
+  mutable absl::Mutex mutex_;
+  // The messages being written and read. Not guarded: gRPC uses them while the write (read) is
+  // pending; the flags below, under mutex_, hand them back and forth.
+  v1::PlanRequest request_;
+  v1::PlanResponse response_;
+  bool write_pending_ ABSL_GUARDED_BY(mutex_) = false;
+  bool read_pending_ ABSL_GUARDED_BY(mutex_) = false;
+  bool read_ok_ ABSL_GUARDED_BY(mutex_) = false;
+  bool done_ ABSL_GUARDED_BY(mutex_) = false;
+  bool released_ = false;  // the hold is gone: no more operations may start (the owner's thread)
+  grpc::Status status_ ABSL_GUARDED_BY(mutex_);
+  std::shared_ptr<StreamSession> self_ ABSL_GUARDED_BY(mutex_);  // held by the call until OnDone
 };
 
 }  // namespace mirage::robot_bridge

@@ -26,7 +26,7 @@ void ModelReloader::SetAll(const PolicyRegistry& registry, bool serving) {
 void ModelReloader::ReportServing() { SetAll(*service_->registry(), true); }
 
 absl::StatusOr<ModelReloader::Result> ModelReloader::Reload() {
-  std::lock_guard<std::mutex> lock(reload_mutex_);
+  absl::MutexLock lock(&reload_mutex_);
   std::shared_ptr<const PolicyRegistry> old = service_->registry();
   logging::Info("reloading models", {{"generation", generation_.load()}});
   SetAll(*old, false);

@@ -7,10 +7,11 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "server/planner_service.h"
 #include "server/policy_registry.h"
 
@@ -43,7 +44,7 @@ class ModelReloader {
 
   // Loads and swaps. FailedPrecondition (with what failed) when the load fails; the old
   // policies are then still serving.
-  absl::StatusOr<Result> Reload();
+  absl::StatusOr<Result> Reload() ABSL_LOCKS_EXCLUDED(reload_mutex_);
 
   // Reports SERVING for the server, the Planner service and every current policy.
   void ReportServing();
@@ -57,7 +58,9 @@ class ModelReloader {
   PlannerService* service_;
   grpc::HealthCheckServiceInterface* health_ = nullptr;
   Observer observer_;
-  std::mutex reload_mutex_;
+  // Held through a whole Reload (load, swap, health): one reload at a time. It guards no field:
+  // the service swaps its registry under its own lock, and generation_ is atomic.
+  absl::Mutex reload_mutex_;
   std::atomic<uint64_t> generation_{1};
 };
 

@@ -1,10 +1,15 @@
 #include "server/planner_service.h"
 
+#include <chrono>
+#include <optional>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/common/quote.h"
+#include "core/remote/plan_ahead.h"
 #include "logging/logging.h"
 #include "proto/convert/grpc_status.h"
+#include "proto/convert/lookahead.h"
 #include "proto/convert/plan_request.h"
 
 namespace mirage::server {
@@ -29,12 +34,12 @@ PlannerService::PlannerService(std::shared_ptr<const PolicyRegistry> registry)
     : registry_(std::move(registry)) {}
 
 void PlannerService::SetRegistry(std::shared_ptr<const PolicyRegistry> registry) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   registry_ = std::move(registry);
 }
 
 std::shared_ptr<const PolicyRegistry> PlannerService::registry() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   return registry_;
 }
 
@@ -78,7 +83,22 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
   }
   absl::StatusOr<planning::PlanInput> input = proto_convert::ToPlanInput(request);
   if (!input.ok()) return proto_convert::ToGrpcStatus(input.status());
-  absl::StatusOr<planning::PlanOutput> output = planner->Plan(*input);
+  // With a lookahead the command is for the moment it applies, with a horizon after it
+  // (docs/remote_planning.md); its work is bounded by the lookahead's sizes.
+  std::optional<remote::PlanAheadOutput> ahead;
+  absl::StatusOr<planning::PlanOutput> output;
+  if (request.has_lookahead()) {
+    const auto start = std::chrono::steady_clock::now();
+    absl::StatusOr<remote::PlanAheadOutput> planned =
+        remote::PlanAhead(*planner, *input, proto_convert::ToLookahead(request.lookahead()));
+    if (!planned.ok()) return proto_convert::ToGrpcStatus(planned.status());
+    ahead = std::move(*planned);
+    output = ahead->first;
+    output->diagnostics.compute_us =  // every step's planning, not the first's alone
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  } else {
+    output = planner->Plan(*input);
+  }
   if (!output.ok()) return proto_convert::ToGrpcStatus(output.status());
   // A command ready after the deadline is not sent as if in time (gRPC resolves a server's
   // deadlines to whole milliseconds, so a client's 1 us becomes 1 ms here).
@@ -87,6 +107,7 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
                         "the deadline passed while planning; the command was dropped");
   }
   proto_convert::ToPlanResponse(*output, planner->info().version, response);
+  if (ahead) proto_convert::ToHorizon(*ahead, response);
   return grpc::Status::OK;
 }
 

@@ -4,8 +4,9 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
-#include <mutex>
 
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
 #include "server/hallucinate_rpc.h"
 #include "server/policy_registry.h"
@@ -31,12 +32,12 @@ class PlannerService final : public PlannerServiceBase {
 
   explicit PlannerService(std::shared_ptr<const PolicyRegistry> registry);
 
-  void SetRegistry(std::shared_ptr<const PolicyRegistry> registry);
-  std::shared_ptr<const PolicyRegistry> registry() const;
+  void SetRegistry(std::shared_ptr<const PolicyRegistry> registry) ABSL_LOCKS_EXCLUDED(mutex_);
+  std::shared_ptr<const PolicyRegistry> registry() const ABSL_LOCKS_EXCLUDED(mutex_);
   // Limits of Hallucinate (the response budget is the server's max message size); defaults to
   // 4 MiB. May be called while serving.
-  void SetHallucinateLimits(const HallucinateLimits& limits) {
-    std::lock_guard<std::mutex> lock(mutex_);
+  void SetHallucinateLimits(const HallucinateLimits& limits) ABSL_LOCKS_EXCLUDED(mutex_) {
+    absl::MutexLock lock(&mutex_);
     hallucinate_limits_ = limits;
   }
   // At most 'n' Hallucinate calls compute at once (each may take seconds of a core); more get
@@ -45,8 +46,8 @@ class PlannerService final : public PlannerServiceBase {
   // At most 'n' PlanStream sessions are open at once, over all connections; more are answered
   // UNAVAILABLE at once (another replica takes them). Default 1024.
   void SetMaxStreams(int n) { max_streams_ = n; }
-  HallucinateLimits hallucinate_limits() const {
-    std::lock_guard<std::mutex> lock(mutex_);
+  HallucinateLimits hallucinate_limits() const ABSL_LOCKS_EXCLUDED(mutex_) {
+    absl::MutexLock lock(&mutex_);
     return hallucinate_limits_;
   }
 
@@ -98,9 +99,9 @@ class PlannerService final : public PlannerServiceBase {
   std::atomic<int> streams_{0};
   std::atomic<int> max_streams_{1024};
   std::atomic<bool> draining_{false};
-  mutable std::mutex mutex_;
-  std::shared_ptr<const PolicyRegistry> registry_;  // guarded by mutex_
-  HallucinateLimits hallucinate_limits_;            // guarded by mutex_
+  mutable absl::Mutex mutex_;
+  std::shared_ptr<const PolicyRegistry> registry_ ABSL_GUARDED_BY(mutex_);
+  HallucinateLimits hallucinate_limits_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace mirage::server

@@ -116,9 +116,12 @@ add_dependencies(hallucinate_end_to_end_test mirage-server)
 # balancing over two servers.
 mirage_test(server_config_test server/server_config_test.cc DEPS mirage::server_lib)
 mirage_test(far_goal_test server/far_goal_test.cc DEPS mirage::server_lib)
+# The Server class in-process (start on port 0, Health and Plan, drain, wait).
+mirage_test(server_test server/server_test.cc DEPS mirage::server_lib mirage::grpc_health)
 mirage_test(logging_test logging/logging_test.cc DEPS mirage::logging)
 foreach(t server_admin_end_to_end_test tls_end_to_end_test
-         metrics_end_to_end_test load_balancing_end_to_end_test bounded_requests_end_to_end_test)
+         metrics_end_to_end_test load_balancing_end_to_end_test bounded_requests_end_to_end_test
+         lookahead_end_to_end_test)
   mirage_test(${t} server/${t}.cc DEPS mirage::grpc_api mirage::grpc_health mirage::service_client)
   target_compile_definitions(${t} PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
   add_dependencies(${t} mirage-server)
@@ -153,6 +156,11 @@ set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)
 add_test(NAME eval_command
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/eval_command_test.sh $<TARGET_FILE:mirage>)
 set_tests_properties(eval_command PROPERTIES TIMEOUT 300)
+# `mirage render --trajectory`: a run's picture from its trajectory file; bad files refused.
+add_test(NAME render_trajectory
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/render_trajectory_test.sh $<TARGET_FILE:mirage>
+                 ${PROJECT_SOURCE_DIR}/data/barn)
+set_tests_properties(render_trajectory PROPERTIES TIMEOUT 60)
 
 # End-to-end: the CLI's online commands against a real server.
 add_test(NAME online_commands
@@ -196,7 +204,7 @@ add_test(NAME bridge_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_bridge/bridge_cli_test.sh
                  $<TARGET_FILE:mirage-bridge>
                  $<TARGET_FILE:mirage-server> ${PROJECT_SOURCE_DIR}/models
-                 ${PROJECT_SOURCE_DIR}/data/barn)
+                 ${PROJECT_SOURCE_DIR}/data/barn $<TARGET_FILE:mirage>)
 set_tests_properties(bridge_cli PROPERTIES TIMEOUT 300)
 mirage_test(planner_link_test robot_bridge/planner_link_test.cc
             DEPS mirage::robot_bridge_link mirage::proto_convert)

@@ -24,8 +24,12 @@ absl::StatusOr<data::Technique> ParseTechnique(const std::string& name) {
 }
 
 int ReportError(const std::string& command, const absl::Status& status) {
+  return ReportError(command, status, status.code() == absl::StatusCode::kInvalidArgument ? 2 : 1);
+}
+
+int ReportError(const std::string& command, const absl::Status& status, int exit_code) {
   std::fprintf(stderr, "mirage %s: %s\n", command.c_str(), std::string(status.message()).c_str());
-  return status.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  return exit_code;
 }
 
 }  // namespace mirage::client

@@ -23,6 +23,10 @@ absl::StatusOr<data::Technique> ParseTechnique(const std::string& name);
 // (1, or 2 for InvalidArgument).
 int ReportError(const std::string& command, const absl::Status& status);
 
+// Prints "mirage <command>: <message>" to stderr and returns 'exit_code', for the commands whose
+// exit code depends on where the error came from rather than on its status code.
+int ReportError(const std::string& command, const absl::Status& status, int exit_code);
+
 }  // namespace mirage::client
 
 #endif  // MIRAGE_CLIENT_COMMANDS_COMMON_OPTIONS_H_

@@ -18,13 +18,19 @@ namespace {
 struct HallucinateOptions {
   std::string run;
   std::string technique = "minimal";
+  bool technique_given = false;  // -t on the command line (else a server draws both)
   std::string config;
   std::string out;
   uint64_t seed = 1;
   int threads = 0;
+  bool server_given = false;  // -s/--server on the command line: ask that server instead
+  // With a server: its address and TLS, --record, --scans and --timeout (the rest comes from
+  // the fields above).
+  HallucinateOnlineOptions online;
 };
 
-int RunHallucinate(const HallucinateOptions& o) {
+// Hallucinates the run in-process and writes the sample file.
+int RunHallucinateOffline(const HallucinateOptions& o) {
   absl::StatusOr<data::Technique> technique = ParseTechnique(o.technique);
   if (!technique.ok()) return ReportError("hallucinate", technique.status());
   absl::StatusOr<data::RecordedRun> run = data::ReadRunFile(o.run);
@@ -54,11 +60,21 @@ int RunHallucinate(const HallucinateOptions& o) {
   return 0;
 }
 
+// With a server, what it hallucinates at --record, drawn; else the sample file, built here.
+int RunHallucinate(const HallucinateOptions& o) {
+  if (!o.server_given) return RunHallucinateOffline(o);
+  HallucinateOnlineOptions online = o.online;
+  online.run = o.run;
+  online.out = o.out;
+  online.seed = o.seed;
+  online.technique = o.technique_given ? o.technique : "both";
+  return RunHallucinateOnline(online);
+}
+
 }  // namespace
 
 void RegisterHallucinate(CLI::App* app, int* exit_code) {
   auto options = std::make_shared<HallucinateOptions>();
-  auto online = std::make_shared<HallucinateOnlineOptions>();
   CLI::App* cmd = app->add_subcommand(
       "hallucinate",
       "Turn a recorded run into training samples by hallucinating obstacles.\n"
@@ -70,27 +86,30 @@ void RegisterHallucinate(CLI::App* app, int* exit_code) {
       "on, and draws its answer to --out (.png or .svg) as `mirage render` does: both\n"
       "techniques side by side unless --technique picks one, the minimal one with its min/max\n"
       "envelopes and --scans sampled scans.");
-  AddServerOptions(cmd, &online->server);
-  CLI::Option* server = cmd->get_option("--server");
+  AddServerOptions(cmd, &options->online.server);
+  CLI::Option* server = cmd->get_option("--server")->each([options](const std::string&) {
+    options->server_given = true;
+  });
   cmd->add_option("--run", options->run, "Recorded-run file from `mirage collect`")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--technique,-t", options->technique,
                   "most-constrained (lfh) or minimal (hlsd); with --server also both (its default)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([options](const std::string&) { options->technique_given = true; });
   cmd->add_option("--config", options->config, "Pipeline config (text-proto)")
       ->check(CLI::ExistingFile)
       ->excludes(server);
-  cmd->add_option("--record", online->record,
+  cmd->add_option("--record", options->online.record,
                   "With --server: record index of the configuration to draw")
       ->capture_default_str()
       ->needs(server);
-  cmd->add_option("--scans", online->scans,
+  cmd->add_option("--scans", options->online.scans,
                   "With --server: sampled scans to ask for and draw (minimal technique)")
       ->check(CLI::Range(0, 8))
       ->capture_default_str()
       ->needs(server);
-  cmd->add_option("--timeout", online->timeout_s, "With --server: deadline, seconds")
+  cmd->add_option("--timeout", options->online.timeout_s, "With --server: deadline, seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->needs(server);
@@ -99,21 +118,10 @@ void RegisterHallucinate(CLI::App* app, int* exit_code) {
   cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(0, 64))
       ->excludes(server);
-  CLI::Option* technique = cmd->get_option("--technique");
   cmd->add_option("--out,-o", options->out,
                   "Output sample file; with --server the picture (.png or .svg)")
       ->required();
-  cmd->callback([options, online, server, technique, exit_code] {
-    if (server->count() == 0) {
-      *exit_code = RunHallucinate(*options);
-      return;
-    }
-    online->run = options->run;
-    online->out = options->out;
-    online->seed = options->seed;
-    online->technique = technique->count() > 0 ? options->technique : "both";
-    *exit_code = RunHallucinateOnline(*online);
-  });
+  cmd->callback([options, exit_code] { *exit_code = RunHallucinate(*options); });
 }
 
 }  // namespace mirage::client

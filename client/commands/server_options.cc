@@ -1,5 +1,8 @@
 #include "client/commands/server_options.h"
 
+#include <chrono>
+#include <cstdint>
+
 namespace mirage::client {
 
 void AddServerOptions(CLI::App* cmd, ChannelOptions* o) {
@@ -26,6 +29,11 @@ void AddServerOptions(CLI::App* cmd, ChannelOptions* o) {
   cmd->add_option("--tls-server-name", o->server_name,
                   "Name expected in the server's certificate (default: the host of --server)")
       ->group("Server");
+}
+
+void SetDeadline(grpc::ClientContext* context, double timeout_s) {
+  context->set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
 }
 
 }  // namespace mirage::client

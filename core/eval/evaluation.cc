@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <mutex>
 #include <thread>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
 
 namespace mirage::eval {
 
@@ -51,17 +53,19 @@ std::vector<RunRecord> Evaluate(const std::vector<sim::BarnWorld>& worlds,
   std::vector<RunRecord> records(static_cast<size_t>(total));
   if (total == 0) return records;
   std::atomic<int> next{0};
-  std::mutex mutex;
-  int done = 0;  // guarded by 'mutex'
+  struct Done {
+    absl::Mutex mutex;
+    int runs ABSL_GUARDED_BY(mutex) = 0;  // finished; 'progress' is called under the lock
+  } done;
   auto work = [&] {
     for (int job = next.fetch_add(1); job < total; job = next.fetch_add(1)) {
       const sim::BarnWorld& world = worlds[static_cast<size_t>(job / seeds)];
       const uint64_t seed = first_seed + static_cast<uint64_t>(job % seeds);
       RunRecord& record = records[static_cast<size_t>(job)];
       record = RunClosedLoop(world, planner, config, seed);
-      std::lock_guard<std::mutex> lock(mutex);
-      ++done;
-      if (progress) progress(done, total, record);
+      absl::MutexLock lock(&done.mutex);
+      ++done.runs;
+      if (progress) progress(done.runs, total, record);
     }
   };
   const int workers = std::clamp(threads, 1, total);

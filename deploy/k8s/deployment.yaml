@@ -53,6 +53,10 @@ spec:
           # are baked in (/usr/share/mirage/models), so an image tag is a model version.
           image: mirage-server:0.1.0
           imagePullPolicy: IfNotPresent
+          # command replaces the image's ENTRYPOINT, args its CMD. The ENTRYPOINT already
+          # carries --config, so args alone would pass it twice, and the server exits at start
+          # ("--config: At Most 1 required but received 2"): name the binary, then its flags.
+          command: ["mirage-server"]
           args: ["--config", "/etc/mirage/server.textproto"]
           ports:
             - name: grpc

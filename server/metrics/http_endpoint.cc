@@ -256,7 +256,7 @@ HttpEndpoint::~HttpEndpoint() {
 }
 
 void HttpEndpoint::Stop() {
-  std::lock_guard<std::mutex> lock(stop_mutex_);
+  absl::MutexLock lock(&stop_mutex_);
   if (!stopping_.exchange(true)) {
     const char byte = 0;
     [[maybe_unused]] const ssize_t n = ::write(wake_write_, &byte, 1);
@@ -264,137 +264,211 @@ void HttpEndpoint::Stop() {
   if (thread_.joinable() && thread_.get_id() != std::this_thread::get_id()) thread_.join();
 }
 
-void HttpEndpoint::Run() {
-  std::vector<Connection> connections;
-  std::vector<pollfd> fds;
-  Clock::time_point accept_paused_until;
-  auto close_connection = [](Connection& c) {
-    CloseFd(c.fd);
-    c.fd = -1;
-  };
-  // Sends what is pending; once all of it is out, half-closes and starts draining.
-  auto flush = [&](Connection& c) {
-    while (c.sent < c.out.size()) {
-      const ssize_t n =
-          ::send(c.fd, c.out.data() + c.sent, c.out.size() - c.sent, MSG_NOSIGNAL | MSG_DONTWAIT);
-      if (n > 0) {
-        c.sent += static_cast<size_t>(n);
-      } else if (n < 0 && errno == EINTR) {
-        continue;
-      } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        return;
-      } else {
-        close_connection(c);
-        return;
-      }
-    }
-    ::shutdown(c.fd, SHUT_WR);
-    c.state = Connection::State::kDraining;
-    c.deadline = std::min(c.deadline, Clock::now() + kDrainTime);
-  };
-  auto respond = [&](Connection& c, std::string response) {
-    c.out = std::move(response);
-    c.sent = 0;
-    c.state = Connection::State::kWriting;
-    flush(c);
-  };
+namespace {
+
+// The connections of an endpoint's thread and the steps of serving them: accept, read a
+// request, route it to its response, write that, and close what is done or past its deadline.
+class ConnectionLoop {
+ public:
+  ConnectionLoop(const HttpEndpointOptions& options, const MetricsRegistry* registry, int listen_fd,
+                 int wake_read)
+      : options_(options), registry_(registry), listen_fd_(listen_fd), wake_read_(wake_read) {}
+  ~ConnectionLoop() {
+    for (Connection& c : connections_) Close(c);
+  }
+  ConnectionLoop(const ConnectionLoop&) = delete;
+  ConnectionLoop& operator=(const ConnectionLoop&) = delete;
+
+  // Serves until 'stopping' is set (or poll() fails with an errno that only a bug gives).
+  void Run(const std::atomic<bool>& stopping);
+
+ private:
+  // The poll() set: [0] the wake pipe, [1] the listening socket (-1 while not accepting), then
+  // one per connection. Returns the timeout in ms: the nearest deadline, kPollMs at most.
+  int PreparePoll(Clock::time_point now, bool accepting);
+  // Reads or writes each connection poll() found ready.
+  void ServeReady();
+  void DrainWakePipe() const;
+  // Takes pending connections while there is room; pauses accepting for 100 ms when out of
+  // descriptors or memory.
+  void Accept();
   // Reads what is there (64 KiB at most per call, so that a client that floods cannot starve
   // the others); answers once the request head is complete.
-  auto read_some = [&](Connection& c) {
-    char buf[4096];
-    for (int round = 0; round < 16 && c.fd >= 0 && c.state != Connection::State::kWriting;
-         ++round) {
-      const ssize_t n = ::recv(c.fd, buf, sizeof(buf), MSG_DONTWAIT);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return;
-      if (n <= 0) {  // end of stream or an error
-        if (c.state == Connection::State::kReading && !c.in.empty() && n == 0) {
-          respond(c, Error(400, "Bad Request"));  // half a request, then the client stopped
-        }
-        if (c.fd >= 0 && c.state != Connection::State::kWriting) close_connection(c);
-        return;
-      }
-      if (c.state == Connection::State::kDraining) continue;  // discard
-      c.in.append(buf, static_cast<size_t>(n));
-      const size_t end = HeadEnd(c.in);
-      if (end != std::string::npos && end <= options_.max_request_bytes) {
-        respond(c,
-                HttpRespond(absl::string_view(c.in).substr(0, end), registry_, options_.healthy));
-      } else if (c.in.size() > options_.max_request_bytes) {
-        respond(c, Error(431, "Request Header Fields Too Large"));
-      }
-    }
-  };
+  void ReadRequest(Connection& c);
+  // Once 'c' holds a whole request head, starts its answer; 431 once it holds too much.
+  void Route(Connection& c);
+  // Closes connections past their deadline (408 first when the request had not arrived) and
+  // drops every closed one.
+  void Expire();
 
-  while (!stopping_.load()) {
+  static void Respond(Connection& c, std::string response);
+  // Sends what is pending; once all of it is out, half-closes and starts draining.
+  static void Write(Connection& c);
+  static void Close(Connection& c);
+
+  const HttpEndpointOptions& options_;
+  const MetricsRegistry* registry_;
+  const int listen_fd_;
+  const int wake_read_;
+  std::vector<Connection> connections_;
+  std::vector<pollfd> fds_;
+  Clock::time_point accept_paused_until_;
+};
+
+void ConnectionLoop::Run(const std::atomic<bool>& stopping) {
+  while (!stopping.load()) {
     const Clock::time_point now = Clock::now();
-    fds.clear();
-    fds.push_back({wake_read_, POLLIN, 0});
-    const bool accepting = static_cast<int>(connections.size()) < options_.max_connections &&
-                           now >= accept_paused_until;
-    fds.push_back({accepting ? listen_fd_ : -1, POLLIN, 0});
-    int timeout_ms = kPollMs;
-    for (const Connection& c : connections) {
-      const short events = c.state == Connection::State::kWriting ? POLLOUT : POLLIN;
-      fds.push_back({c.fd, events, 0});
-      const auto left = std::chrono::ceil<std::chrono::milliseconds>(c.deadline - now).count();
-      timeout_ms = std::clamp(static_cast<int>(std::min<int64_t>(left, kPollMs)), 0, timeout_ms);
-    }
-    if (!accepting && now < accept_paused_until) timeout_ms = std::min(timeout_ms, 10);
-    const int ready = ::poll(fds.data(), fds.size(), timeout_ms);
-    if (stopping_.load()) break;
+    const bool accepting = static_cast<int>(connections_.size()) < options_.max_connections &&
+                           now >= accept_paused_until_;
+    const int timeout_ms = PreparePoll(now, accepting);
+    const int ready = ::poll(fds_.data(), fds_.size(), timeout_ms);
+    if (stopping.load()) break;
     if (ready < 0 && errno != EINTR && errno != ENOMEM) break;  // EFAULT, EINVAL: a bug
-
-    for (size_t i = 0; ready > 0 && i < connections.size(); ++i) {
-      Connection& c = connections[i];
-      const short revents = fds[i + 2].revents;
-      if (revents == 0 || c.fd < 0) continue;
-      if (c.state == Connection::State::kWriting) {
-        if (revents & (POLLERR | POLLNVAL)) {
-          close_connection(c);
-        } else {
-          flush(c);
-        }
-      } else {
-        read_some(c);
-      }
+    if (ready > 0) {
+      ServeReady();
+      if (fds_[0].revents & POLLIN) DrainWakePipe();
+      if (accepting && (fds_[1].revents & POLLIN)) Accept();
     }
-    if (ready > 0 && (fds[0].revents & POLLIN)) {
-      char drain[16];
-      while (::read(wake_read_, drain, sizeof(drain)) > 0) {
-      }
-    }
-    if (ready > 0 && accepting && (fds[1].revents & POLLIN)) {
-      while (static_cast<int>(connections.size()) < options_.max_connections) {
-        const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-        if (fd < 0) {
-          if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
-            accept_paused_until = Clock::now() + std::chrono::milliseconds(100);
-          }
-          break;  // EAGAIN, ECONNABORTED, EINTR: try again at the next poll
-        }
-        Connection c;
-        c.fd = fd;
-        c.deadline = Clock::now() + options_.connection_timeout;
-        connections.push_back(std::move(c));
-        read_some(connections.back());  // the request is often there already
-      }
-    }
-    const Clock::time_point after = Clock::now();
-    for (Connection& c : connections) {
-      if (c.fd < 0 || after < c.deadline) continue;
-      if (c.state == Connection::State::kReading) {
-        const std::string timeout = Error(408, "Request Timeout");
-        [[maybe_unused]] const ssize_t n =
-            ::send(c.fd, timeout.data(), timeout.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-      }
-      close_connection(c);
-    }
-    connections.erase(std::remove_if(connections.begin(), connections.end(),
-                                     [](const Connection& c) { return c.fd < 0; }),
-                      connections.end());
+    Expire();
   }
-  for (Connection& c : connections) close_connection(c);
+}
+
+int ConnectionLoop::PreparePoll(Clock::time_point now, bool accepting) {
+  fds_.clear();
+  fds_.push_back({wake_read_, POLLIN, 0});
+  fds_.push_back({accepting ? listen_fd_ : -1, POLLIN, 0});
+  int timeout_ms = kPollMs;
+  for (const Connection& c : connections_) {
+    const short events = c.state == Connection::State::kWriting ? POLLOUT : POLLIN;
+    fds_.push_back({c.fd, events, 0});
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(c.deadline - now).count();
+    timeout_ms = std::clamp(static_cast<int>(std::min<int64_t>(left, kPollMs)), 0, timeout_ms);
+  }
+  if (!accepting && now < accept_paused_until_) timeout_ms = std::min(timeout_ms, 10);
+  return timeout_ms;
+}
+
+void ConnectionLoop::ServeReady() {
+  for (size_t i = 0; i < connections_.size(); ++i) {
+    Connection& c = connections_[i];
+    const short revents = fds_[i + 2].revents;
+    if (revents == 0 || c.fd < 0) continue;
+    if (c.state == Connection::State::kWriting) {
+      if (revents & (POLLERR | POLLNVAL)) {
+        Close(c);
+      } else {
+        Write(c);
+      }
+    } else {
+      ReadRequest(c);
+    }
+  }
+}
+
+void ConnectionLoop::DrainWakePipe() const {
+  char drain[16];
+  while (::read(wake_read_, drain, sizeof(drain)) > 0) {
+  }
+}
+
+void ConnectionLoop::Accept() {
+  while (static_cast<int>(connections_.size()) < options_.max_connections) {
+    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (fd < 0) {
+      if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
+        accept_paused_until_ = Clock::now() + std::chrono::milliseconds(100);
+      }
+      break;  // EAGAIN, ECONNABORTED, EINTR: try again at the next poll
+    }
+    Connection c;
+    c.fd = fd;
+    c.deadline = Clock::now() + options_.connection_timeout;
+    connections_.push_back(std::move(c));
+    ReadRequest(connections_.back());  // the request is often there already
+  }
+}
+
+void ConnectionLoop::ReadRequest(Connection& c) {
+  char buf[4096];
+  for (int round = 0; round < 16 && c.fd >= 0 && c.state != Connection::State::kWriting; ++round) {
+    const ssize_t n = ::recv(c.fd, buf, sizeof(buf), MSG_DONTWAIT);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return;
+    if (n <= 0) {  // end of stream or an error
+      if (c.state == Connection::State::kReading && !c.in.empty() && n == 0) {
+        Respond(c, Error(400, "Bad Request"));  // half a request, then the client stopped
+      }
+      if (c.fd >= 0 && c.state != Connection::State::kWriting) Close(c);
+      return;
+    }
+    if (c.state == Connection::State::kDraining) continue;  // discard
+    c.in.append(buf, static_cast<size_t>(n));
+    Route(c);
+  }
+}
+
+void ConnectionLoop::Route(Connection& c) {
+  const size_t end = HeadEnd(c.in);
+  if (end != std::string::npos && end <= options_.max_request_bytes) {
+    Respond(c, HttpRespond(absl::string_view(c.in).substr(0, end), registry_, options_.healthy));
+  } else if (c.in.size() > options_.max_request_bytes) {
+    Respond(c, Error(431, "Request Header Fields Too Large"));
+  }
+}
+
+void ConnectionLoop::Expire() {
+  const Clock::time_point now = Clock::now();
+  for (Connection& c : connections_) {
+    if (c.fd < 0 || now < c.deadline) continue;
+    if (c.state == Connection::State::kReading) {
+      const std::string timeout = Error(408, "Request Timeout");
+      [[maybe_unused]] const ssize_t n =
+          ::send(c.fd, timeout.data(), timeout.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    }
+    Close(c);
+  }
+  connections_.erase(std::remove_if(connections_.begin(), connections_.end(),
+                                    [](const Connection& c) { return c.fd < 0; }),
+                     connections_.end());
+}
+
+void ConnectionLoop::Respond(Connection& c, std::string response) {
+  c.out = std::move(response);
+  c.sent = 0;
+  c.state = Connection::State::kWriting;
+  Write(c);
+}
+
+void ConnectionLoop::Write(Connection& c) {
+  while (c.sent < c.out.size()) {
+    const ssize_t n =
+        ::send(c.fd, c.out.data() + c.sent, c.out.size() - c.sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) {
+      c.sent += static_cast<size_t>(n);
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+      return;
+    } else {
+      Close(c);
+      return;
+    }
+  }
+  ::shutdown(c.fd, SHUT_WR);
+  c.state = Connection::State::kDraining;
+  c.deadline = std::min(c.deadline, Clock::now() + kDrainTime);
+}
+
+void ConnectionLoop::Close(Connection& c) {
+  CloseFd(c.fd);
+  c.fd = -1;
+}
+
+}  // namespace
+
+void HttpEndpoint::Run() {
+  ConnectionLoop loop(options_, registry_, listen_fd_, wake_read_);
+  loop.Run(stopping_);
 }
 
 }  // namespace mirage::server::metrics

@@ -5,11 +5,12 @@
 #include <chrono>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "server/metrics/metrics_registry.h"
 
 namespace mirage::server::metrics {
@@ -45,7 +46,7 @@ class HttpEndpoint {
   int port() const { return port_; }
   // Closes every connection and stops accepting; returns within a few milliseconds. Idempotent
   // and thread-safe.
-  void Stop();
+  void Stop() ABSL_LOCKS_EXCLUDED(stop_mutex_);
 
   // Parses "host:port" or "[v6]:port" (port 0..65535) into 'options'; false when malformed.
   static bool ParseAddress(const std::string& address, HttpEndpointOptions* options);
@@ -53,7 +54,7 @@ class HttpEndpoint {
  private:
   HttpEndpoint(const HttpEndpointOptions& options, const MetricsRegistry* registry, int listen_fd,
                int port, int wake_read, int wake_write);
-  void Run();
+  void Run();  // the thread: serves connections until Stop()
 
   const HttpEndpointOptions options_;
   const MetricsRegistry* registry_;
@@ -62,8 +63,8 @@ class HttpEndpoint {
   const int wake_read_;  // a pipe: Stop() writes a byte to wake poll()
   const int wake_write_;
   std::atomic<bool> stopping_{false};
-  std::mutex stop_mutex_;  // serialises Stop() callers around the join
-  std::thread thread_;
+  absl::Mutex stop_mutex_;                           // serialises Stop() callers around the join
+  std::thread thread_ ABSL_GUARDED_BY(stop_mutex_);  // started by the constructor
 };
 
 // The response to one complete request head (request line and headers, up to the blank line):

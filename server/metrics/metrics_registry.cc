@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <mutex>
 
 #include "absl/hash/hash.h"
 #include "absl/strings/str_cat.h"
@@ -171,11 +170,11 @@ template <typename T>
 T& Family<T>::WithLabels(absl::Span<const absl::string_view> values) {
   CheckArity(values.size());
   {
-    std::shared_lock<std::shared_mutex> lock(mutex_);
+    absl::ReaderMutexLock lock(&mutex_);
     auto it = children_.find(values);
     if (it != children_.end()) return *it->second.metric;
   }
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   auto it = children_.find(values);
   if (it != children_.end()) return *it->second.metric;
   std::vector<std::string> key(values.begin(), values.end());
@@ -188,20 +187,20 @@ T& Family<T>::WithLabels(absl::Span<const absl::string_view> values) {
 template <typename T>
 void Family<T>::Remove(absl::Span<const absl::string_view> values) {
   CheckArity(values.size());
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   auto it = children_.find(values);
   if (it != children_.end()) children_.erase(it);
 }
 
 template <typename T>
 void Family<T>::Clear() {
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   children_.clear();
 }
 
 template <typename T>
 size_t Family<T>::size() const {
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  absl::ReaderMutexLock lock(&mutex_);
   return children_.size();
 }
 
@@ -229,7 +228,7 @@ template <typename T>
 void Family<T>::Render(std::string* out) const {
   absl::StrAppend(out, "# HELP ", name(), " ", EscapeHelp(help()), "\n");
   absl::StrAppend(out, "# TYPE ", name(), " ", TypeName(type()), "\n");
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  absl::ReaderMutexLock lock(&mutex_);
   std::vector<const std::pair<const std::vector<std::string>, Child>*> sorted;
   sorted.reserve(children_.size());
   for (const auto& entry : children_) sorted.push_back(&entry);
@@ -255,7 +254,7 @@ void ReplaceAll(Family<Gauge>* family,
     fresh.insert_or_assign(values,
                            Family<Gauge>::Child{family->RenderLabelPairs(views), std::move(child)});
   }
-  std::unique_lock<std::shared_mutex> lock(family->mutex_);
+  absl::MutexLock lock(&family->mutex_);
   family->children_.swap(fresh);
 }
 
@@ -296,7 +295,7 @@ HistogramFamily& MetricsRegistry::AddHistogram(std::string name, std::string hel
 }
 
 void MetricsRegistry::Register(std::unique_ptr<FamilyBase> family) {
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   const std::vector<std::string> names = SampleNames(*family);
   for (const auto& existing : families_) {
     for (const std::string& taken : SampleNames(*existing)) {
@@ -311,7 +310,7 @@ void MetricsRegistry::Register(std::unique_ptr<FamilyBase> family) {
 
 std::string MetricsRegistry::Render() const {
   std::string out;
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  absl::ReaderMutexLock lock(&mutex_);
   for (const auto& family : families_) family->Render(&out);
   return out;
 }

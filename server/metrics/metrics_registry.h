@@ -5,13 +5,14 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
-#include <shared_mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/types/span.h"
 
 namespace mirage::server::metrics {
@@ -135,7 +136,7 @@ class Family final : public FamilyBase {
          std::vector<double> bounds);
 
   // The child for 'values', created (at zero) on first use. Wrong arity aborts.
-  T& WithLabels(absl::Span<const absl::string_view> values);
+  T& WithLabels(absl::Span<const absl::string_view> values) ABSL_LOCKS_EXCLUDED(mutex_);
   T& WithLabels(std::initializer_list<absl::string_view> values) {
     return WithLabels(absl::MakeConstSpan(values.begin(), values.size()));
   }
@@ -143,11 +144,11 @@ class Family final : public FamilyBase {
   T& Get() { return WithLabels(absl::Span<const absl::string_view>()); }
 
   // Drops one child / every child; references to them dangle from here on.
-  void Remove(absl::Span<const absl::string_view> values);
-  void Clear();
-  size_t size() const;
+  void Remove(absl::Span<const absl::string_view> values) ABSL_LOCKS_EXCLUDED(mutex_);
+  void Clear() ABSL_LOCKS_EXCLUDED(mutex_);
+  size_t size() const ABSL_LOCKS_EXCLUDED(mutex_);
 
-  void Render(std::string* out) const override;
+  void Render(std::string* out) const override ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
   friend void ReplaceAll(Family<Gauge>* family,
@@ -161,10 +162,10 @@ class Family final : public FamilyBase {
   };
 
   const std::vector<double> bounds_;  // histograms only
-  mutable std::shared_mutex mutex_;   // readers: lookups and rendering
+  mutable absl::Mutex mutex_;         // readers: lookups and rendering
   using ChildMap =
       absl::flat_hash_map<std::vector<std::string>, Child, LabelValuesHash, LabelValuesEq>;
-  ChildMap children_;  // guarded by mutex_
+  ChildMap children_ ABSL_GUARDED_BY(mutex_);
 };
 
 extern template class Family<Counter>;
@@ -193,13 +194,13 @@ class MetricsRegistry {
                                 std::vector<std::string> label_names, std::vector<double> bounds);
 
   // Every family in registration order, in the text exposition format 0.0.4.
-  std::string Render() const;
+  std::string Render() const ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
-  void Register(std::unique_ptr<FamilyBase> family);
+  void Register(std::unique_ptr<FamilyBase> family) ABSL_LOCKS_EXCLUDED(mutex_);
 
-  mutable std::shared_mutex mutex_;                    // readers: lookups and rendering
-  std::vector<std::unique_ptr<FamilyBase>> families_;  // guarded by mutex_
+  mutable absl::Mutex mutex_;  // readers: lookups and rendering
+  std::vector<std::unique_ptr<FamilyBase>> families_ ABSL_GUARDED_BY(mutex_);
 };
 
 // 'count' bounds start, start*factor, ... (start > 0, factor > 1).

@@ -1,7 +1,5 @@
 #include "server/metrics/server_metrics.h"
 
-#include <mutex>
-
 #include "absl/hash/hash.h"
 #include "core/common/status_codes.h"
 
@@ -72,18 +70,18 @@ absl::string_view ServerMetrics::PolicyLabelLocked(absl::string_view policy) con
 }
 
 std::string ServerMetrics::PolicyLabel(absl::string_view policy) const {
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  absl::ReaderMutexLock lock(&mutex_);
   return std::string(PolicyLabelLocked(policy));
 }
 
 ServerMetrics::RequestSeries& ServerMetrics::ForRequest(absl::string_view method,
                                                         absl::string_view policy) {
   {
-    std::shared_lock<std::shared_mutex> lock(mutex_);
+    absl::ReaderMutexLock lock(&mutex_);
     auto it = series_.find(Key(method, PolicyLabelLocked(policy)));
     if (it != series_.end()) return *it->second;
   }
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   const absl::string_view label = PolicyLabelLocked(policy);
   auto it = series_.find(Key(method, label));
   if (it != series_.end()) return *it->second;
@@ -98,7 +96,7 @@ ServerMetrics::RequestSeries& ServerMetrics::ForRequest(absl::string_view method
 void ServerMetrics::RecordPlannerCompute(absl::string_view policy, double seconds) {
   Histogram* histogram = nullptr;
   {
-    std::shared_lock<std::shared_mutex> lock(mutex_);
+    absl::ReaderMutexLock lock(&mutex_);
     histogram = &compute_->WithLabels({PolicyLabelLocked(policy)});
   }
   histogram->Observe(seconds);
@@ -112,7 +110,7 @@ void ServerMetrics::SetModels(const std::vector<ModelInfo>& models) {
     policies.insert(m.policy);
   }
   ReplaceAll(model_info_, series);
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   policies_.swap(policies);
 }
 

@@ -4,14 +4,15 @@
 #include <array>
 #include <atomic>
 #include <memory>
-#include <shared_mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
 #include "core/common/status_codes.h"
 #include "server/metrics/metrics_registry.h"
 
@@ -70,7 +71,8 @@ class ServerMetrics {
         by_code_{};  // found on first use of each code
   };
   // 'policy' as the request named it ("" when the method has none); it is normalised here.
-  RequestSeries& ForRequest(absl::string_view method, absl::string_view policy);
+  RequestSeries& ForRequest(absl::string_view method, absl::string_view policy)
+      ABSL_LOCKS_EXCLUDED(mutex_);
 
   // Shorthand for ForRequest(method, policy).Record(code, seconds).
   void RecordRequest(absl::string_view method, absl::string_view policy, int code, double seconds) {
@@ -78,7 +80,7 @@ class ServerMetrics {
   }
   // One planning cycle's time in the planner (PlanResponse.compute_us / 1e6). Not needed when the
   // metrics interceptor is installed: it records this from each PlanResponse.
-  void RecordPlannerCompute(absl::string_view policy, double seconds);
+  void RecordPlannerCompute(absl::string_view policy, double seconds) ABSL_LOCKS_EXCLUDED(mutex_);
 
   // Increment when a call starts, Decrement when it ends (the interceptor does both).
   Gauge& InFlight(absl::string_view method) { return in_flight_->WithLabels({method}); }
@@ -86,16 +88,17 @@ class ServerMetrics {
 
   // The served models: replaces every mirage_model_info series at once and the set of policy
   // names counted under their own label. Call at start-up and after each successful reload.
-  void SetModels(const std::vector<ModelInfo>& models);
+  void SetModels(const std::vector<ModelInfo>& models) ABSL_LOCKS_EXCLUDED(mutex_);
   // A reload attempt's outcome (mirage_reloads_total{result="success"|"failure"}).
   void RecordReload(bool success);
 
   // The label 'policy' is counted under: itself when served, "" when empty, else "_unknown".
-  std::string PolicyLabel(absl::string_view policy) const;
+  std::string PolicyLabel(absl::string_view policy) const ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
   // The caller holds mutex_ (shared or exclusive).
-  absl::string_view PolicyLabelLocked(absl::string_view policy) const;
+  absl::string_view PolicyLabelLocked(absl::string_view policy) const
+      ABSL_SHARED_LOCKS_REQUIRED(mutex_);
 
   CounterFamily* requests_;
   HistogramFamily* duration_;
@@ -117,11 +120,11 @@ class ServerMetrics {
     bool operator()(Key a, Key b) const { return a == b; }
   };
 
-  mutable std::shared_mutex mutex_;            // shared: lookups; exclusive: inserts, SetModels
-  absl::flat_hash_set<std::string> policies_;  // guarded by mutex_
+  mutable absl::Mutex mutex_;  // shared: lookups; exclusive: inserts, SetModels
+  absl::flat_hash_set<std::string> policies_ ABSL_GUARDED_BY(mutex_);
   absl::flat_hash_map<std::pair<std::string, std::string>, std::unique_ptr<RequestSeries>, KeyHash,
                       KeyEq>
-      series_;  // guarded by mutex_
+      series_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace mirage::server::metrics

@@ -9,11 +9,16 @@
 #  4. builds the server and bridge images (docker/Dockerfile, --pull=never, layer cache and
 #     ccache kept between runs) and the bridge image with the BARN worlds baked in;
 #  5. checks the images: no compilers, a non-root user, no missing library, the HEALTHCHECK,
-#     the Kubernetes ConfigMap's server config accepted by the server;
+#     no cairo and no fonts in the bridge image, the Kubernetes ConfigMap's server config
+#     accepted by the server;
 #  6. starts the compose stack's three server replicas, waits for their gRPC health, lets the
 #     bridge drive the simulated robot (real time) through a BARN world against all three,
 #     kills one replica during the drive and checks that the robot still reaches the goal;
-#  7. tears everything down (also on failure) and prints the durations and the image sizes.
+#     draws the run's picture from the bridge's trajectory with the server image's CLI
+#     (`mirage render --trajectory`);
+#  7. plays the Kubernetes manifests with podman kube play (kube_play_test.sh): the server
+#     replicas with their probes answered, the example bridge Job driving to its goal;
+#  8. tears everything down (also on failure) and prints the durations and the image sizes.
 # Ends with "containers_test: N passed, N failed"; exits non-zero on any failure.
 #
 # Usage: tests/containers/containers_test.sh [--host-build DIR] [--fresh-base] [--no-cache] [--keep]
@@ -46,7 +51,7 @@ while [ $# -gt 0 ]; do
     --fresh-base) FRESH_BASE=1 ;;
     --no-cache) NO_CACHE=(--no-cache) ;;
     --keep) KEEP=1 ;;
-    -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,34p' "$0"; exit 0 ;;
     *) echo "containers_test: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -291,6 +296,18 @@ for img in "$SERVER_IMAGE" "$BRIDGE_IMAGE"; do
   notfound="$(podman run --rm --no-healthcheck --entrypoint sh "$img" -c 'ldd /usr/local/bin/* | grep "not found" || true')"
   [ -z "$notfound" ] && ok "$img: every library found" || fail "$img: missing libraries: $notfound"
 done
+# The robot's image is lean: no cairo (nor the libraries only cairo pulls in) and no fonts;
+# pictures are the CLI's, in the server image.
+lean="$(podman run --rm --entrypoint sh "$BRIDGE_IMAGE" -c \
+  'ls /usr/lib/x86_64-linux-gnu | grep -c -e cairo -e pixman -e fontconfig -e freetype;
+   dpkg-query -W -f "\${Package}\n" | grep -c -e cairo -e "^fonts-" -e fontconfig;
+   ls /usr/share/fonts 2>/dev/null | wc -l; command -v mirage | wc -l' | tr '\n' ' ')"
+[ "$lean" = "0 0 0 0 " ] && ok "$BRIDGE_IMAGE: no cairo, no fonts, no mirage CLI" ||
+  fail "$BRIDGE_IMAGE is not lean (cairo libraries, packages, fonts, CLI: $lean)"
+podman run --rm --no-healthcheck --entrypoint sh "$SERVER_IMAGE" -c \
+  'ls /usr/lib/x86_64-linux-gnu | grep -q cairo && ls /usr/share/fonts/truetype/dejavu | grep -q ttf' &&
+  ok "$SERVER_IMAGE: cairo and the DejaVu fonts (the CLI's pictures)" ||
+  fail "$SERVER_IMAGE: no cairo or no fonts for the CLI's pictures"
 hc="$(podman image inspect --format '{{json .Config.Healthcheck}}' "$SERVER_IMAGE")"
 case "$hc" in *mirage*health*) ok "server image HEALTHCHECK: mirage health" ;;
   *) fail "server image has no HEALTHCHECK ($hc)" ;; esac
@@ -384,12 +401,38 @@ grep -E "safety stop|resumed" "$OUT/bridge.log" | head -4 | sed 's/^/  /' || tru
 podman stop -t 10 "$(container server-1)" >/dev/null
 code="$(podman inspect --format '{{.State.ExitCode}}' "$(container server-1)")"
 [ "$code" = 0 ] && ok "server-1 drained on SIGTERM and exited 0" || fail "server-1 exited $code on SIGTERM"
-# The run's trajectory and picture, from the bridge's volume.
+# The run's trajectory, from the bridge's volume; its picture drawn from it by the CLI of the
+# server image (the bridge image draws none), into the same volume.
 vol="$(podman volume inspect --format '{{.Mountpoint}}' "${PROJECT}_bridge-out" 2>/dev/null || true)"
-if [ -n "$vol" ] && [ -s "$vol/bridge.png" ] && [ -s "$vol/bridge.csv" ]; then
-  cp "$vol/bridge.png" "$vol/bridge.csv" "$OUT/"
-  ok "trajectory and picture written by the non-root bridge ($OUT/bridge.png)"
+if [ -n "$vol" ] && [ -s "$vol/bridge.csv" ] && head -1 "$vol/bridge.csv" | grep -q '^t,x,y,yaw$'; then
+  cp "$vol/bridge.csv" "$OUT/"
+  ok "trajectory written by the non-root bridge ($OUT/bridge.csv)"
 else
-  fail "no trajectory/picture in the bridge-out volume"
+  fail "no trajectory in the bridge-out volume"
+fi
+world_file="$(printf 'world_%03d.txt' "$((10#$MIRAGE_WORLD))")"
+if podman run --rm --no-healthcheck --read-only --entrypoint mirage -e XDG_CACHE_HOME=/tmp \
+  --tmpfs /tmp -v "${PROJECT}_bridge-out:/out" -v "$MIRAGE_BARN_DIR:/data/barn:ro" "$SERVER_IMAGE" \
+  render --trajectory /out/bridge.csv --world "/data/barn/worlds/$world_file" --label bridge \
+  -o /out/bridge.png >"$OUT/render.log" 2>&1 && [ -n "$vol" ] &&
+  head -c 8 "$vol/bridge.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; then
+  cp "$vol/bridge.png" "$OUT/"
+  ok "picture drawn from the trajectory by mirage render in $SERVER_IMAGE ($OUT/bridge.png): $(cat "$OUT/render.log")"
+else
+  cat "$OUT/render.log" >&2
+  fail "mirage render --trajectory (server image) did not draw the run"
+fi
+phase_end
+
+# --- 7. the Kubernetes manifests under podman kube play ------------------------------------
+# deploy/k8s (rendered with kustomize) played as pods: three server replicas with their probes
+# answered, the example bridge Job driving through them by the headless Service's name; what
+# kube play cannot run is listed in kube_play_test.sh's header and docs/containers.md.
+phase_start "kube play (kube_play_test.sh)"
+if tests/containers/kube_play_test.sh "$SERVER_IMAGE" "$BARN_IMAGE" >"$OUT/kube-play.log" 2>&1; then
+  ok "$(tail -1 "$OUT/kube-play.log")"
+else
+  tail -30 "$OUT/kube-play.log" >&2
+  fail "kube_play_test.sh (see $OUT/kube-play.log)"
 fi
 phase_end

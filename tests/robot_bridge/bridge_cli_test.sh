@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # End-to-end: the main job as a user runs it - a real mirage-server on port 0 and the real
 # mirage-bridge driving the simulated robot through BARN worlds with shipped models, unary and
-# streaming, printing the outcome and writing the trajectory and its picture; bad input refused.
-# Usage: bridge_cli_test.sh MIRAGE_BRIDGE MIRAGE_SERVER MODELS_DIR BARN_DIR
+# streaming, printing the outcome and writing the trajectory, whose picture `mirage render
+# --trajectory` draws (the bridge draws none: it links no Cairo); bad input refused before any
+# server is asked.
+# Usage: bridge_cli_test.sh MIRAGE_BRIDGE MIRAGE_SERVER MODELS_DIR BARN_DIR MIRAGE
 set -euo pipefail
 BRIDGE="$1"
 SERVER="$2"
 MODELS="$3"
 BARN="$4"
+MIRAGE="$5"
 WORK="$(mktemp -d)"
 cleanup() {
   [ -n "${PID:-}" ] && kill "$PID" 2>/dev/null && wait "$PID" 2>/dev/null || true
@@ -28,13 +31,23 @@ PORT="$(sed -n 's/.*listening on 127.0.0.1:\([0-9]*\).*/\1/p' "$WORK/server.out"
 
 # The main job on two worlds, LfH unary and HLSD with its safety layer over PlanStream.
 "$BRIDGE" --world 1 --policy lfh-1.0 --server "127.0.0.1:$PORT" --log-level warn \
-  --trajectory "$WORK/w1.csv" --picture "$WORK/w1.png" > "$WORK/w1.txt" ||
+  --trajectory "$WORK/w1.csv" > "$WORK/w1.txt" ||
   fail "world 1 (exit $?): $(cat "$WORK/w1.txt")"
 grep -q "world_001.txt: reached the goal in" "$WORK/w1.txt" || fail "outcome: $(cat "$WORK/w1.txt")"
 grep -q "score 0\.[0-9]" "$WORK/w1.txt" || fail "no score: $(cat "$WORK/w1.txt")"
 head -1 "$WORK/w1.csv" | grep "^t,x,y,yaw$" >/dev/null || fail "trajectory header"
 [ "$(wc -l < "$WORK/w1.csv")" -gt 100 ] || fail "trajectory too short"
+grep -q "  trajectory: $WORK/w1.csv" "$WORK/w1.txt" || fail "trajectory not named: $(cat "$WORK/w1.txt")"
+"$MIRAGE" render --trajectory "$WORK/w1.csv" --world 1 -o "$WORK/w1.png" > "$WORK/r1.txt" ||
+  fail "render (exit $?)"
+# The picture's outcome is the BARN rules' verdict on the file: the bridge's, to the 10 ms.
+T1="$(sed -n 's/.*reached the goal in \([0-9.]*\) s.*/\1/p' "$WORK/w1.txt")"
+grep -q "world_001.txt: reached the goal, $T1 s" "$WORK/r1.txt" ||
+  fail "render disagrees with the bridge ($T1 s): $(cat "$WORK/r1.txt")"
 head -c 8 "$WORK/w1.png" | od -An -tx1 | grep "89 50 4e 47 0d 0a 1a 0a" >/dev/null || fail "not a PNG"
+if "$BRIDGE" --world 1 --server "127.0.0.1:$PORT" --picture "$WORK/p.png" 2> /dev/null > /dev/null; then
+  fail "--picture accepted"
+fi
 "$BRIDGE" --world 50 --policy hlsd-1.0-safety --stream --server "127.0.0.1:$PORT" \
   --log-level warn > "$WORK/w50.txt" || fail "world 50 (exit $?): $(cat "$WORK/w50.txt")"
 grep -q "world_050.txt: reached the goal" "$WORK/w50.txt" || fail "stream: $(cat "$WORK/w50.txt")"
@@ -67,6 +80,16 @@ if "$BRIDGE" --world 9999 --server "127.0.0.1:$PORT" 2> "$WORK/w.err"; then
   fail "a missing world was accepted"
 fi
 grep -q "world_9999" "$WORK/w.err" || fail "missing world: $(cat "$WORK/w.err")"
+# Flags and files are checked before the bridge waits (connect_timeout_s, 2 s) for a server:
+# with none listening, a bad world or physics config is refused at once.
+for bad in "--world 9999" "--world 1 --sim physics --physics-config $WORK/physics.textproto"; do
+  set +e
+  # shellcheck disable=SC2086
+  timeout 1.5 "$BRIDGE" $bad --server 127.0.0.1:1 > /dev/null 2> "$WORK/fast.err"
+  status=$?
+  set -e
+  [ "$status" -eq 2 ] || fail "'$bad' with no server: exit $status (not refused at once)"
+done
 set +e
 timeout 120 "$BRIDGE" --world 1 --policy no-such --server "127.0.0.1:$PORT" --log-level warn \
   > "$WORK/np.txt" 2> "$WORK/np.err"
