@@ -5,7 +5,8 @@
     code (core has no transport and no service schemas);
   - proto/ or logging/ include server/, client/ or robot_bridge/ (they sit below all three);
   - client/ includes server/ or robot_bridge/; server/ includes client/ or robot_bridge/;
-    robot_bridge/ includes server/ (each talks to the others only through the libraries below them).
+    robot_bridge/ includes server/, client/commands/ or client/render/ (each talks to the
+    others only through the libraries below them; the robot's binary draws no pictures).
 Usage: layering_test.py REPOSITORY_ROOT
 """
 import os
@@ -21,7 +22,8 @@ RULES = {
     "logging": (("server/", "client/", "robot_bridge/", "proto/"), True),
     "client": (("server/", "robot_bridge/"), False),
     "server": (("client/", "robot_bridge/"), False),
-    "robot_bridge": (("server/", "client/commands/"), False),
+    # The robot's binary draws no pictures (no Cairo): not client/render/ either.
+    "robot_bridge": (("server/", "client/commands/", "client/render/"), False),
 }
 
 
