@@ -5,6 +5,7 @@ mirage_library(render
     render/image_file.cc
     render/learning_curve.cc
     render/legend.cc
+    render/line_chart.cc
     render/panel_layout.cc
     render/panel_painter.cc
     render/plot_frame.cc
@@ -36,6 +37,7 @@ mirage_library(commands
     commands/hallucinate_online.cc
     commands/inspect_command.cc
     commands/plan_command.cc
+    commands/plot_command.cc
     commands/health_command.cc
     commands/policies_command.cc
     commands/progress.cc

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   mirage::client::RegisterPlan(&app, &exit_code);
   mirage::client::RegisterBench(&app, &exit_code);
   mirage::client::RegisterReload(&app, &exit_code);
+  mirage::client::RegisterPlot(&app, &exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

@@ -97,6 +97,7 @@ mirage_test(model_file_test proto/model_file_test.cc DEPS mirage::proto_convert)
 mirage_test(shipped_models_test models/shipped_models_test.cc DEPS mirage::proto_convert)
 mirage_test(scene_renderer_test client/scene_renderer_test.cc DEPS mirage::render)
 mirage_test(learning_curve_test client/learning_curve_test.cc DEPS mirage::render)
+mirage_test(line_chart_test client/line_chart_test.cc DEPS mirage::render)
 
 # End-to-end: a real mirage-server process on port 0 and the generated gRPC client.
 mirage_test(server_end_to_end_test server/server_end_to_end_test.cc
@@ -161,6 +162,10 @@ add_test(NAME render_trajectory
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/render_trajectory_test.sh $<TARGET_FILE:mirage>
                  ${PROJECT_SOURCE_DIR}/data/barn)
 set_tests_properties(render_trajectory PROPERTIES TIMEOUT 60)
+# `mirage plot`: a line chart from a CSV file; bad files, columns and values refused.
+add_test(NAME plot_command
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/plot_command_test.sh $<TARGET_FILE:mirage>)
+set_tests_properties(plot_command PROPERTIES TIMEOUT 60)
 
 # End-to-end: the CLI's online commands against a real server.
 add_test(NAME online_commands

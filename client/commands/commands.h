@@ -18,6 +18,7 @@ void RegisterHealth(CLI::App* app, int* exit_code);
 void RegisterPlan(CLI::App* app, int* exit_code);
 void RegisterBench(CLI::App* app, int* exit_code);
 void RegisterReload(CLI::App* app, int* exit_code);
+void RegisterPlot(CLI::App* app, int* exit_code);
 
 }  // namespace mirage::client
 
