@@ -14,6 +14,7 @@ mirage_library(robot_bridge_core
 # The link to the planning servers: round-robin over replicas, retry, backoff, PlanStream sessions.
 mirage_library(robot_bridge_link
   SOURCES
+    async_planner.cc
     planner_link.cc
     replica_set.cc
     stream_session.cc

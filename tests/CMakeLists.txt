@@ -5,6 +5,7 @@ add_library(mirage_test_support STATIC
   support/cspace_search.cc
   support/swept_hulls.cc
   support/synthetic_samples.cc
+  support/tcp_delay_proxy.cc
   support/temp_dir.cc
   support/test_plans.cc)
 add_library(mirage::test_support ALIAS mirage_test_support)
@@ -29,6 +30,7 @@ mirage_test(rng_test core/common/rng_test.cc DEPS mirage::common)
 mirage_test(crc32c_test core/common/crc32c_test.cc DEPS mirage::common)
 mirage_test(atomic_file_test core/common/atomic_file_test.cc DEPS mirage::common)
 mirage_test(quote_test core/common/quote_test.cc DEPS mirage::common)
+mirage_test(tcp_delay_proxy_test support/tcp_delay_proxy_test.cc DEPS Threads::Threads)
 mirage_test(pose_test core/geometry/pose_test.cc DEPS mirage::geometry)
 mirage_test(ray_cast_test core/geometry/ray_cast_test.cc DEPS mirage::geometry)
 mirage_test(beam_fan_test core/geometry/beam_fan_test.cc DEPS mirage::geometry)
@@ -216,6 +218,12 @@ mirage_test(planner_link_test robot_bridge/planner_link_test.cc
 target_compile_definitions(planner_link_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(planner_link_test mirage-server)
+# The pipelined link's request pool against a real server behind a real TCP delay proxy.
+mirage_test(async_planner_test robot_bridge/async_planner_test.cc
+            DEPS mirage::robot_bridge_link mirage::proto_convert)
+target_compile_definitions(async_planner_test
+                           PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
+add_dependencies(async_planner_test mirage-server)
 mirage_test(sim_robot_test robot_bridge/sim_robot_test.cc DEPS mirage::robot_bridge_sim mirage::dwa)
 
 # The robot bridge, ROS (built when robot_bridge/ros is: MIRAGE_WITH_ROS): the message conversions,
