@@ -1,15 +1,16 @@
 # The robot bridge (`mirage-bridge`): a robot's sensors and motors <-> the planning servers.
 # Each part adds its library below.
 
-# The control loop (navigation, requests, watchdog, limits, its fixed-memory latency histogram)
-# and the bridge's config file.
+# The control loop (navigation, requests, watchdog, limits, its fixed-memory latency histogram),
+# the new link's cycle (pipelined_planning: horizons, the onboard check) and the config file.
 mirage_library(robot_bridge_core
   SOURCES
     bridge_config.cc
     control_loop.cc
     latency_histogram.cc
+    pipelined_planning.cc
   DEPS mirage::navigation mirage::proto_convert mirage::sim_model mirage::logging
-       mirage::service_client)
+       mirage::service_client mirage::remote mirage::robot_bridge_link)
 
 # The link to the planning servers: round-robin over replicas, retry, backoff, PlanStream sessions.
 mirage_library(robot_bridge_link

@@ -1,5 +1,6 @@
 #include "robot_bridge/bridge_app.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -48,6 +49,15 @@ void ApplyFlags(const BridgeAppOptions& o, BridgeSettings* s) {
   if (!o.log_level.empty()) s->log_level = o.log_level;
 }
 
+// --link-mode over the config's link.mode.
+absl::Status ApplyLinkFlag(const BridgeAppOptions& o, BridgeSettings* s) {
+  if (o.link_mode.empty()) return absl::OkStatus();
+  if (absl::Status st = ParseLinkMode(o.link_mode, &s->loop.link_mode); !st.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--link-mode: ", st.message()));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 BridgeApp::BridgeApp(BridgeSettings settings, const BridgeAppOptions& options)
@@ -59,6 +69,7 @@ absl::StatusOr<std::unique_ptr<BridgeApp>> BridgeApp::Create(const BridgeAppOpti
   absl::StatusOr<BridgeSettings> s = LoadBridgeConfig(options.config_path);
   if (!s.ok()) return s.status();
   ApplyFlags(options, &*s);
+  if (absl::Status f = ApplyLinkFlag(options, &*s); !f.ok()) return f;
   if (absl::Status v = s->Validate(); !v.ok()) return v;
   if (!RobotIsBuiltIn(options.robot)) {
     return absl::InvalidArgumentError(
@@ -78,6 +89,15 @@ absl::StatusOr<std::unique_ptr<BridgeApp>> BridgeApp::Create(const BridgeAppOpti
   absl::StatusOr<std::unique_ptr<PlannerLink>> link = PlannerLink::Create(app->settings_.link);
   if (!link.ok()) return link.status();
   app->link_ = *std::move(link);
+  // The new link: one request pool of max_in_flight links of their own (each its channels).
+  if (app->settings_.loop.link_mode != LinkMode::kSync) {
+    const PlannerLinkOptions link_options = app->settings_.link;
+    absl::StatusOr<std::unique_ptr<AsyncPlanner>> async =
+        AsyncPlanner::Create([link_options] { return PlannerLink::Create(link_options); },
+                             app->settings_.loop.horizon.max_in_flight);
+    if (!async.ok()) return async.status();
+    app->async_ = *std::move(async);
+  }
   return app;
 }
 
@@ -112,7 +132,8 @@ void BridgeApp::WaitForServers() {
   const auto deadline =
       std::chrono::steady_clock::now() +
       std::chrono::microseconds(static_cast<int64_t>(options.connect_timeout_s * 1e6));
-  const int connected = link_->WaitForConnected(deadline);
+  int connected = link_->WaitForConnected(deadline);
+  if (async_ != nullptr) connected = std::min(connected, async_->WaitForConnected(deadline));
   const int total = static_cast<int>(options.servers.size());
   if (connected == total) {
     logging::Debug("connected to the planning servers", {{"servers", total}});
@@ -150,7 +171,10 @@ absl::Status BridgeApp::Start() {
   if (options_.robot == "ros") {
     if (absl::Status st = ConnectRos(); !st.ok()) return st;
   }
-  loop_ = std::make_unique<ControlLoop>(settings_.loop, robot_, link_.get());
+  loop_ = std::make_unique<ControlLoop>(settings_.loop, robot_, link_.get(), async_.get());
+  logging::Debug("planner link", {{"mode", LinkModeName(settings_.loop.link_mode)},
+                                  {"horizon_steps", settings_.loop.horizon.horizon_steps},
+                                  {"max_in_flight", settings_.loop.horizon.max_in_flight}});
   return absl::OkStatus();
 }
 

@@ -30,6 +30,7 @@ struct BridgeAppOptions {
   proto_convert::SimModelOptions sim_model{"", "", ""};  // --sim, --outline, --physics-config
   std::string trajectory_out;  // simulator: the run's trajectory CSV (t,x,y,yaw)
   std::string log_level;
+  std::string link_mode;  // --link-mode: sync, predictive or auto; empty: the config's
 };
 
 // The bridge process: a robot (the simulated one or ROS 1 topics), the link to the planning
@@ -75,6 +76,7 @@ class BridgeApp {
   BridgeSettings settings_;
   BridgeAppOptions options_;
   std::unique_ptr<PlannerLink> link_;
+  std::unique_ptr<AsyncPlanner> async_;      // the new link's requests (not with sync)
   std::unique_ptr<SimRobot> sim_robot_;      // --robot sim
   std::unique_ptr<RobotBackend> ros_robot_;  // --robot ros
   RobotBackend* robot_ = nullptr;            // the one of the two in use

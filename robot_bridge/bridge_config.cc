@@ -72,6 +72,14 @@ absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(m, odom_timeout_s, l.odom_timeout_s);
   MIRAGE_APPLY(m, global_path, l.global_path);
   MIRAGE_APPLY(m, max_speed, l.max_speed);
+  std::string link_mode = LinkModeName(l.link_mode);
+  MIRAGE_APPLY(m.link(), mode, link_mode);
+  if (absl::Status st = ParseLinkMode(link_mode, &l.link_mode); !st.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(name, ": link.", st.message()));
+  }
+  MIRAGE_APPLY(m.link(), horizon_steps, l.horizon.horizon_steps);
+  MIRAGE_APPLY(m.link(), max_in_flight, l.horizon.max_in_flight);
+  MIRAGE_APPLY(m.link(), initial_rtt_s, l.horizon.initial_rtt_s);
   proto_convert::ApplyLimits(m.limits(), &l.limits);
   absl::StatusOr<navigation::NavigatorConfig> nav = proto_convert::ApplyNavigationConfig(
       m.navigation(), absl::StrCat(name, ": navigation"), l.navigator);

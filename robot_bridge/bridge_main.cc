@@ -44,6 +44,10 @@ void AddFlags(CLI::App* app, robot_bridge::BridgeAppOptions* o) {
                   "Simulator: write the trajectory CSV (t,x,y,yaw); draw it with\n"
                   "`mirage render --trajectory FILE --world N -o PICTURE`");
   app->add_option("--log-level", o->log_level, "trace, debug, info, warn, error or off");
+  app->add_option("--link-mode", o->link_mode,
+                  "sync (each answer within the deadline, else a stop), predictive (pipelined "
+                  "requests, command horizons, the robot's own check) or auto (default: the "
+                  "config's link.mode, sync)");
 }
 
 }  // namespace

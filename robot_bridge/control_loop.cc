@@ -45,7 +45,33 @@ absl::Status ControlLoopConfig::Validate() const {
   if (absl::Status s = limits.Validate(); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("limits: ", s.message()));
   }
+  if (absl::Status s = HorizonConfig().Validate(); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("link: ", s.message()));
+  }
   return navigator.Validate();
+}
+
+const char* LinkModeName(LinkMode mode) {
+  switch (mode) {
+    case LinkMode::kSync:
+      return "sync";
+    case LinkMode::kPredictive:
+      return "predictive";
+    case LinkMode::kAuto:
+      return "auto";
+  }
+  return "unknown";
+}
+
+absl::Status ParseLinkMode(const std::string& name, LinkMode* out) {
+  for (LinkMode m : {LinkMode::kSync, LinkMode::kPredictive, LinkMode::kAuto}) {
+    if (name == LinkModeName(m)) {
+      *out = m;
+      return absl::OkStatus();
+    }
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("link mode '", name, "' is not one of sync, predictive, auto"));
 }
 
 const char* CycleStateName(CycleState state) {
@@ -62,9 +88,13 @@ const char* CycleStateName(CycleState state) {
   return "?";
 }
 
-ControlLoop::ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link)
+ControlLoop::ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link,
+                         AsyncPlanner* async)
     : config_(config), robot_(robot), link_(link), navigator_(config.navigator) {
   start_wall_ = SteadySeconds();
+  if (config_.link_mode != LinkMode::kSync && async != nullptr) {
+    pipelined_ = std::make_unique<PipelinedPlanning>(config_.HorizonConfig(), async);
+  }
 }
 
 void ControlLoop::Halt(CycleState state, const std::string& reason) {
@@ -124,6 +154,10 @@ const CycleReport& ControlLoop::RunCycle() {
       navigator_.Update(t, odom->pose, scan->scan.layout, scan->scan.ranges.data());
   if (StopAtGoal(nav)) return report_;
   BuildRequest(*scan, *odom, nav, goal->goal);
+  if (Pipelined()) {
+    DrivePipelined(t, *scan, *odom);
+    return report_;
+  }
   v1::PlanResponse response;
   if (!RequestPlan(&response)) return report_;
   Drive(response, *odom);
@@ -149,6 +183,7 @@ bool ControlLoop::TrackGoal(const std::optional<GoalReading>& goal) {
     goal_reported_ = false;
     navigator_.SetGoal(goal->goal);
     state_.clear();
+    if (pipelined_) pipelined_->Reset();
     logging::Info("new goal",
                   {{"sequence", goal->sequence}, {"x", goal->goal.x}, {"y", goal->goal.y}});
   }
@@ -189,6 +224,11 @@ bool ControlLoop::RequestPlan(v1::PlanResponse* response) {
   absl::StatusOr<v1::PlanResponse> answer = link_->Plan(request_, deadline);
   report_.request_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
+  // kAuto's measure of the old link: an answer's round trip, a missed deadline as the deadline
+  // (a lower bound), and how many were missed in a row.
+  const bool missed = absl::IsDeadlineExceeded(answer.status());
+  sync_rtt_.Add(missed ? config_.request_deadline_s() : report_.request_ms / 1e3);
+  deadline_misses_ = missed ? deadline_misses_ + 1 : 0;
   if (!answer.ok()) {
     ++stats_.request_errors;
     Halt(CycleState::kStopped,
@@ -206,13 +246,46 @@ void ControlLoop::Drive(const v1::PlanResponse& response, const OdometryReading&
     Halt(CycleState::kStopped, absl::StrFormat("non-finite command (%g, %g)", v, w));
     return;
   }
-  // Within the bounds, and reachable from the measured velocity in one period.
-  report_.command = config_.limits.Step(odom.velocity, robot::Twist{v, w}, config_.period());
-  report_.state = CycleState::kDriving;
   request_ms_.Record(report_.request_ms);
-  report_.mode = response.mode();
-  report_.server = link_->last_server();
   state_ = response.planner_state();
+  DriveCommand(robot::Twist{v, w}, response.mode(), link_->last_server(), odom);
+}
+
+bool ControlLoop::Pipelined() const {
+  if (!pipelined_) return false;
+  if (config_.link_mode == LinkMode::kPredictive) return true;
+  // kAuto: the old link while its round trip (mean + 2 deviations) fits the deadline and it
+  // has not missed three in a row.
+  return deadline_misses_ >= 3 ||
+         (sync_rtt_.samples() > 0 && sync_rtt_.Expected() > config_.request_deadline_s());
+}
+
+void ControlLoop::DrivePipelined(double t, const ScanReading& scan, const OdometryReading& odom) {
+  ++stats_.pipelined;
+  const PipelinedCycle c = pipelined_->Cycle(t, scan.scan, odom.velocity, &request_);
+  stats_.request_errors += c.errors;
+  if (c.answers > 0) {
+    report_.request_ms = c.rtt_ms;
+    request_ms_.Record(c.rtt_ms);
+  }
+  if (!c.has_command) {
+    Halt(CycleState::kStopped, c.reason);
+    return;
+  }
+  if (c.verdict == remote::Verdict::kSlowed) ++stats_.onboard_slowed;
+  if (c.verdict == remote::Verdict::kTurning || c.verdict == remote::Verdict::kStopped) {
+    ++stats_.onboard_stopped;
+  }
+  DriveCommand(c.cmd, c.mode, c.server, odom);
+}
+
+void ControlLoop::DriveCommand(robot::Twist cmd, v1::Mode mode, const std::string& server,
+                               const OdometryReading& odom) {
+  // Within the bounds, and reachable from the measured velocity in one period.
+  report_.command = config_.limits.Step(odom.velocity, cmd, config_.period());
+  report_.state = CycleState::kDriving;
+  report_.mode = mode;
+  report_.server = server;
   robot_->SendCommand(report_.command);
   ++stats_.driving;
   if (stopped_ || last_reason_ != "driving") {

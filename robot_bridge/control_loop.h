@@ -4,19 +4,34 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "absl/status/status.h"
 #include "core/navigation/navigator.h"
 #include "core/planning/planner.h"
+#include "core/remote/horizon_client.h"
+#include "core/remote/rtt_estimator.h"
 #include "core/robot/unicycle.h"
 #include "mirage/v1/planner_service.pb.h"
+#include "robot_bridge/async_planner.h"
 #include "robot_bridge/latency_histogram.h"
+#include "robot_bridge/pipelined_planning.h"
 #include "robot_bridge/planner_link.h"
 #include "robot_bridge/robot_backend.h"
 
 namespace mirage::robot_bridge {
+
+// How the bridge talks to the planner (docs/remote_planning.md).
+enum class LinkMode {
+  kSync,        // one request per cycle, answered within the deadline or a stop
+  kPredictive,  // pipelined requests, command horizons, the robot's own check of each command
+  kAuto,        // sync while the measured round trip fits the deadline, predictive beyond
+};
+const char* LinkModeName(LinkMode mode);
+// "sync", "predictive" or "auto"; InvalidArgument otherwise.
+absl::Status ParseLinkMode(const std::string& name, LinkMode* out);
 
 struct ControlLoopConfig {
   double rate_hz = 20.0;  // control cycles per second
@@ -42,6 +57,16 @@ struct ControlLoopConfig {
   navigation::NavigatorConfig navigator;
   bool global_path = true;  // send the navigator's path with each request
   double max_speed = 0.0;   // PlanRequest.max_speed (0: the policy's own)
+  LinkMode link_mode = LinkMode::kSync;
+  // The new link's settings (horizon_steps, max_in_flight, the round-trip estimate, the onboard
+  // check); its period is always period().
+  remote::HorizonClientConfig horizon;
+  remote::HorizonClientConfig HorizonConfig() const {
+    remote::HorizonClientConfig h = horizon;
+    h.period_s = period();
+    h.limits = limits;
+    return h;
+  }
 
   double period() const { return 1.0 / rate_hz; }
   absl::Status Validate() const;
@@ -75,7 +100,10 @@ struct LoopStats {
   int64_t stopped = 0;      // cycles with a safety stop
   int64_t stop_events = 0;  // times the loop went from not stopped to stopped
   int64_t request_errors = 0;
-  int64_t overruns = 0;  // cycles that started late by more than a period
+  int64_t overruns = 0;         // cycles that started late by more than a period
+  int64_t pipelined = 0;        // cycles run on the new link
+  int64_t onboard_slowed = 0;   // its commands the robot's own check slowed...
+  int64_t onboard_stopped = 0;  // ...or turned in place or stopped
   bool goal_reached = false;
   std::string first_stop_reason;
 };
@@ -91,8 +119,10 @@ class ControlLoop {
  public:
   using Observer = std::function<void(const CycleReport&)>;
 
-  // 'robot' and 'link' must outlive the loop. 'config' must be valid.
-  ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link);
+  // 'robot', 'link' and 'async' must outlive the loop. 'config' must be valid. 'async' carries
+  // the new link's requests: needed unless config.link_mode is kSync.
+  ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link,
+              AsyncPlanner* async = nullptr);
 
   // One cycle at the robot's current time; its report.
   const CycleReport& RunCycle();
@@ -125,6 +155,13 @@ class ControlLoop {
   bool RequestPlan(v1::PlanResponse* response);
   // The answer's command within the bridge's limits to the motors (a stop when not finite).
   void Drive(const v1::PlanResponse& response, const OdometryReading& odom);
+  // 'cmd' (from 'server', in 'mode') within the bridge's limits to the motors.
+  void DriveCommand(robot::Twist cmd, v1::Mode mode, const std::string& server,
+                    const OdometryReading& odom);
+  // Whether this cycle runs on the new link (kAuto: once the old one's round trip is too long).
+  bool Pipelined() const;
+  // The new link's cycle: the horizon's step for now, checked, or a stop.
+  void DrivePipelined(double t, const ScanReading& scan, const OdometryReading& odom);
 
   // Zero command with 'state' (and 'reason' when stopped).
   void Halt(CycleState state, const std::string& reason);
@@ -145,7 +182,10 @@ class ControlLoop {
   bool stopped_ = false;     // the last cycle was a safety stop
   std::string last_reason_;  // logged on change only
   double start_wall_ = 0.0;
-  LatencyHistogram request_ms_;  // answered requests' round trips
+  LatencyHistogram request_ms_;                   // answered requests' round trips
+  std::unique_ptr<PipelinedPlanning> pipelined_;  // the new link (not with kSync)
+  remote::RttEstimator sync_rtt_;                 // kAuto: the old link's round trips
+  int deadline_misses_ = 0;                       // kAuto: in a row on the old link
 };
 
 }  // namespace mirage::robot_bridge

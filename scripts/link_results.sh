@@ -9,6 +9,7 @@
 # results/link/table.md, and draws results/link/link.png when the mirage CLI has `plot`.
 # About 50 minutes on 2 cores.
 # Usage: scripts/link_results.sh [output dir, default results/link]
+#   MODES="predictive" runs one link only (the table needs both: the other's runs from before)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT="${1:-results/link}"
@@ -20,7 +21,7 @@ mkdir -p "$OUT"
 start=$(date +%s)
 PLANNERS=(models/lfh-1.0.model models/hlsd-1.0.model dwa)
 DELAYS=(0 10 25 50 100 200)
-for mode in sync predictive; do
+for mode in ${MODES:-sync predictive}; do
   for d in "${DELAYS[@]}"; do
     jitter=$(awk "BEGIN { print $d * 0.2 }")
     "$MIRAGE" eval --no-pictures -q -o "$OUT/$mode-${d}ms" -p "${PLANNERS[@]}" \

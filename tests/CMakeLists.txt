@@ -224,6 +224,14 @@ mirage_test(async_planner_test robot_bridge/async_planner_test.cc
 target_compile_definitions(async_planner_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(async_planner_test mirage-server)
+# The new link end to end: the simulated robot in real time through a real server behind a
+# delaying, jittering, stalling TCP proxy; the onboard check against a full-speed test server.
+mirage_test(remote_link_end_to_end_test robot_bridge/remote_link_end_to_end_test.cc
+            DEPS mirage::robot_bridge_core mirage::robot_bridge_link mirage::robot_bridge_sim
+                 mirage::grpc_api)
+target_compile_definitions(remote_link_end_to_end_test
+                           PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
+add_dependencies(remote_link_end_to_end_test mirage-server)
 mirage_test(sim_robot_test robot_bridge/sim_robot_test.cc DEPS mirage::robot_bridge_sim mirage::dwa)
 
 # The robot bridge, ROS (built when robot_bridge/ros is: MIRAGE_WITH_ROS): the message conversions,

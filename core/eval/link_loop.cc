@@ -71,7 +71,6 @@ class LinkRun {
           const ClosedLoopConfig& config, uint64_t seed, RunRecord* record)
       : planner_(planner),
         config_(config),
-        seed_(seed),
         record_(record),
         episode_(world, EpisodeConfig(config, seed)),
         feed_(world, config, config.episode.lidar, record),
@@ -107,6 +106,7 @@ class LinkRun {
   static remote::HorizonClientConfig HorizonConfig(const ClosedLoopConfig& config) {
     remote::HorizonClientConfig h = config.link.horizon;
     h.period_s = config.episode.control_period;
+    h.limits = config.episode.limits;
     return h;
   }
   double Deadline() const {
@@ -171,8 +171,7 @@ class LinkRun {
     }
     answers_.erase(answers_.begin(), answers_.begin() + static_cast<long>(delivered));
 
-    const remote::Play play =
-        client_.PlayAt(t, input->scan, common::Rng::DeriveSeed(seed_, ++cycle_));
+    const remote::Play play = client_.PlayAt(t, input->scan, input->velocity);
     if (!play.from_horizon) ++record_->link.horizon_stops;
     if (play.checked.verdict == remote::Verdict::kSlowed) ++record_->link.onboard_slowed;
     if (play.checked.verdict == remote::Verdict::kStopped) ++record_->link.onboard_stopped;
@@ -208,7 +207,6 @@ class LinkRun {
 
   const planning::Planner& planner_;
   const ClosedLoopConfig& config_;
-  uint64_t seed_;
   RunRecord* record_;
   sim::Episode episode_;
   NavigationFeed feed_;
@@ -218,7 +216,6 @@ class LinkRun {
   std::vector<Answer> answers_;
   std::vector<double> rtts_;
   robot::Twist last_;
-  uint64_t cycle_ = 0;
 };
 
 }  // namespace

@@ -22,6 +22,9 @@ absl::Status HorizonClientConfig::Validate() const {
     return absl::InvalidArgumentError(
         "HorizonClientConfig: initial_rtt_s must be in [0, 10] and rtt_deviations finite, >= 0");
   }
+  if (absl::Status st = limits.Validate(); !st.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("HorizonClientConfig.limits: ", st.message()));
+  }
   if (absl::Status st = check.Validate(); !st.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("HorizonClientConfig.check: ", st.message()));
   }
@@ -31,12 +34,13 @@ absl::Status HorizonClientConfig::Validate() const {
 HorizonClient::HorizonClient(const HorizonClientConfig& config)
     : config_(config), rtt_(config.initial_rtt_s, config.rtt_deviations) {}
 
-Play HorizonClient::PlayAt(double now, const planning::Scan& scan, uint64_t seed) {
+Play HorizonClient::PlayAt(double now, const planning::Scan& scan, const robot::Twist& measured) {
   Play play;
   schedule_.Forget(now);
   if (std::optional<robot::Twist> cmd = schedule_.CommandAt(now)) {
     play.from_horizon = true;
-    play.checked = CheckCommand(config_.check, scan, *cmd, seed);
+    play.checked =
+        CheckCommand(config_.check, scan, Motion{measured, config_.limits, config_.period_s}, *cmd);
     play.cmd = play.checked.cmd;
   }
   played_at_ = now;

@@ -22,6 +22,7 @@ struct HorizonClientConfig {
   double initial_rtt_s = 0.1;   // the round-trip estimate before the first answer
   double rtt_deviations = 2.0;  // planned round trip: mean + this many mean deviations
   planning::SafetyConfig check = OnboardCheckConfig();  // the robot's check (always on)
+  robot::Limits limits;  // the robot's (a Jackal's): how the check expects it to move and brake
   // InvalidArgument naming the field unless the period and horizon are within PlanAhead's
   // bounds, max_in_flight is 1 to 64, the round-trip settings are finite and >= 0 (initial at
   // most 10 s) and the check is valid.
@@ -55,9 +56,10 @@ class HorizonClient {
   // 'config' must be valid.
   explicit HorizonClient(const HorizonClientConfig& config);
 
-  // The command for the period starting at 'now', checked against 'scan' (valid, the newest);
-  // 'seed' picks the check's rollouts. Remembered as the first command of the next request.
-  Play PlayAt(double now, const planning::Scan& scan, uint64_t seed);
+  // The command for the period starting at 'now', checked against 'scan' (valid, the newest)
+  // for the robot moving at 'measured' (CheckCommand: follow it a period, then brake).
+  // Remembered as the first command of the next request.
+  Play PlayAt(double now, const planning::Scan& scan, const robot::Twist& measured);
   // Whether a request may go at 'now': fewer than max_in_flight outstanding, after abandoning
   // those whose horizon would already have ended (their answers would be dropped).
   bool CanSend(double now);

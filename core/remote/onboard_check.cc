@@ -1,6 +1,46 @@
 #include "core/remote/onboard_check.h"
 
+#include <cmath>
+#include <optional>
+
 namespace mirage::remote {
+namespace {
+
+constexpr double kMaxBrakingS = 10.0;  // a robot that has not stopped by then is not checked on
+
+// Whether following 'cmd' for a period and then braking keeps the outline off the scan.
+bool SafeToFollow(const planning::SafetyCheck& check, const Motion& m, robot::Twist cmd,
+                  double step_s) {
+  geometry::Pose2 pose;
+  robot::Twist v = m.measured;
+  for (double t = 0.0; t < kMaxBrakingS;) {
+    const robot::Twist target = t < m.period_s - 1e-9 ? cmd : robot::Twist{};
+    v = m.limits.Step(v, target, step_s);
+    pose = robot::Integrate(pose, v, step_s);
+    t += step_s;
+    if (check.Collides(pose)) return false;
+    if (t >= m.period_s && v.v == 0.0 && v.w == 0.0) return true;
+  }
+  return true;
+}
+
+// The command as is, slowed until safe, or turned in place; nullopt when none of them is.
+std::optional<Checked> FirstSafe(const planning::SafetyConfig& config, const planning::Scan& scan,
+                                 const Motion& m, robot::Twist cmd) {
+  const planning::SafetyCheck check(config, scan);
+  if (SafeToFollow(check, m, cmd, config.step_s)) return Checked{cmd, Verdict::kPassed};
+  for (robot::Twist slow = cmd; std::abs(slow.v) * config.slow_factor >= config.min_speed;) {
+    slow.v *= config.slow_factor;
+    if (SafeToFollow(check, m, slow, config.step_s)) return Checked{slow, Verdict::kSlowed};
+  }
+  const robot::Twist turn{0.0, cmd.w};
+  if (cmd.w != 0.0 && SafeToFollow(check, m, turn, config.step_s)) {
+    return Checked{turn, Verdict::kTurning};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 absl::string_view VerdictName(Verdict verdict) {
   switch (verdict) {
@@ -17,28 +57,14 @@ absl::string_view VerdictName(Verdict verdict) {
 }
 
 Checked CheckCommand(const planning::SafetyConfig& config, const planning::Scan& scan,
-                     robot::Twist cmd, uint64_t seed) {
-  const planning::SafetyCheck check(config, scan);
-  Checked out;
-  out.cmd = cmd;
-  if (check.MakeSafe(&out.cmd, &out.collision_probability, seed)) {
-    out.verdict = out.cmd.v == cmd.v ? Verdict::kPassed : Verdict::kSlowed;
-    return out;
+                     const Motion& motion, robot::Twist cmd) {
+  if (std::optional<Checked> safe = FirstSafe(config, scan, motion, cmd)) return *safe;
+  if (config.footprint.padding > 0.0) {
+    planning::SafetyConfig bare = config;
+    bare.footprint.padding = 0.0;
+    if (std::optional<Checked> safe = FirstSafe(bare, scan, motion, cmd)) return *safe;
   }
-  const robot::Twist turn{0.0, cmd.w};
-  if (cmd.w != 0.0) {
-    const double p = check.CollisionProbability(turn, seed);
-    if (p <= config.max_collision_probability) {
-      out.cmd = turn;
-      out.verdict = Verdict::kTurning;
-      out.collision_probability = p;
-      return out;
-    }
-  }
-  out.cmd = robot::Twist{};
-  out.verdict = Verdict::kStopped;
-  out.collision_probability = check.CollisionProbability(out.cmd, seed);
-  return out;
+  return Checked{robot::Twist{}, Verdict::kStopped};
 }
 
 planning::SafetyConfig OnboardCheckConfig() {
@@ -46,10 +72,8 @@ planning::SafetyConfig OnboardCheckConfig() {
   c.rollouts = 1;
   c.v_noise = 0.0;
   c.w_noise = 0.0;
-  c.steps = 6;
-  c.step_s = 0.05;
+  c.step_s = 0.025;
   c.footprint = geometry::Footprint{0.458, 0.416, 0.01, 0.0};
-  c.max_collision_probability = 0.0;
   return c;
 }
 

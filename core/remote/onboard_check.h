@@ -1,8 +1,6 @@
 #ifndef MIRAGE_CORE_REMOTE_ONBOARD_CHECK_H_
 #define MIRAGE_CORE_REMOTE_ONBOARD_CHECK_H_
 
-#include <cstdint>
-
 #include "absl/strings/string_view.h"
 #include "core/planning/planner.h"
 #include "core/planning/safety_check.h"
@@ -22,21 +20,33 @@ absl::string_view VerdictName(Verdict verdict);
 struct Checked {
   robot::Twist cmd;
   Verdict verdict = Verdict::kPassed;
-  double collision_probability = 0.0;  // of the command sent on
+};
+
+// The robot's side of a command: its measured velocity, the limits it moves within, and how
+// long a command lasts before the next can change it.
+struct Motion {
+  robot::Twist measured;
+  robot::Limits limits;
+  double period_s = 0.05;
 };
 
 // The robot trusts no network: before a remote command reaches the motors it is checked against
-// the newest local scan with the LfH deployment's collision check (planning::SafetyCheck:
-// rollouts of the footprint over the look-ahead), and slowed until safe, turned in place when
-// only that is safe, or stopped - whatever the server said. 'scan' must be valid
-// (planning::ValidatePlanInput). Deterministic: 'seed' picks the rollouts' noise.
+// the newest local scan - is it safe to follow for one period and then brake to a stop? The
+// motion is the robot's own: from the measured velocity towards the command within the
+// acceleration limits for the period, then towards zero, in steps of config.step_s, the
+// footprint's outline tested against the scan at each step (planning::SafetyCheck::Collides,
+// as the LfH deployment's check). A command that fails is slowed (v x slow_factor down to
+// min_speed), turned in place, or stopped - whatever the server said. When nothing clears the
+// footprint's padding (the robot is already inside it, next to a post), the same is tried with
+// the bare outline, which may still move the robot away; a stop is the last resort.
+// 'config' gives the footprint (with its padding), step_s, slow_factor and min_speed; 'scan'
+// must be valid (planning::ValidatePlanInput). Deterministic.
 Checked CheckCommand(const planning::SafetyConfig& config, const planning::Scan& scan,
-                     robot::Twist cmd, uint64_t seed);
+                     const Motion& motion, robot::Twist cmd);
 
-// The robot-side check's settings: a guard against commands made stale by the link, not a
-// second planner - the nominal command only (one rollout, no noise), 0.3 s ahead, the whole
-// Jackal outline (chassis and wheels) plus 1 cm. The server's planners keep their own margins;
-// the LfH pipeline's check (SafetyConfig's defaults) is stricter, with its recovery behind it.
+// The robot-side check's footprint and steps: the whole Jackal outline (chassis and wheels,
+// 0.458 x 0.416 m) plus 1 cm, tested every 25 ms. A guard against commands made stale by the
+// link, not a second planner: the server's planners keep their own margins.
 planning::SafetyConfig OnboardCheckConfig();
 
 }  // namespace mirage::remote

@@ -25,6 +25,10 @@ TEST(BridgeConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file->loop.odom_timeout_s, d.loop.odom_timeout_s);
   EXPECT_EQ(file->loop.global_path, d.loop.global_path);
   EXPECT_EQ(file->loop.max_speed, d.loop.max_speed);
+  EXPECT_EQ(file->loop.link_mode, d.loop.link_mode);
+  EXPECT_EQ(file->loop.horizon.horizon_steps, d.loop.horizon.horizon_steps);
+  EXPECT_EQ(file->loop.horizon.max_in_flight, d.loop.horizon.max_in_flight);
+  EXPECT_EQ(file->loop.horizon.initial_rtt_s, d.loop.horizon.initial_rtt_s);
   EXPECT_EQ(file->loop.limits.v_min, d.loop.limits.v_min);
   EXPECT_EQ(file->loop.limits.v_max, d.loop.limits.v_max);
   EXPECT_EQ(file->loop.limits.w_max, d.loop.limits.w_max);
@@ -126,7 +130,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadConfig{"navigation { goal_tolerance: -1 }", "navigation"},
                       BadConfig{"ros { scan_topic: \"\" }", "topic"},
                       BadConfig{"ros { laser_x: inf }", "mount"},
-                      BadConfig{"log { level: \"loud\" }", "log.level"}));
+                      BadConfig{"log { level: \"loud\" }", "log.level"},
+                      BadConfig{"link { mode: \"fast\" }", "link.link mode 'fast'"},
+                      BadConfig{"link { horizon_steps: 0 }", "horizon steps"},
+                      BadConfig{"link { max_in_flight: 100 }", "max_in_flight"}));
 
 }  // namespace
 }  // namespace mirage::robot_bridge

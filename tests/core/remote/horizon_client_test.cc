@@ -46,7 +46,7 @@ TEST(HorizonClientTest, TheDefaultsAreValidAndBadOnesAreNamed) {
 
 TEST(HorizonClientTest, AnAnswerAppliesAtThePeriodItWasPlannedFor) {
   HorizonClient client(Config());
-  const Play first = client.PlayAt(0.0, Open(), 1);
+  const Play first = client.PlayAt(0.0, Open(), robot::Twist{});
   EXPECT_FALSE(first.from_horizon);  // nothing yet: zero
   EXPECT_EQ(first.cmd.v, 0.0);
   ASSERT_TRUE(client.CanSend(0.0));
@@ -56,8 +56,8 @@ TEST(HorizonClientTest, AnAnswerAppliesAtThePeriodItWasPlannedFor) {
   EXPECT_NEAR(TotalDuration(r.lookahead.in_flight), 0.1, 1e-12);
   EXPECT_EQ(r.lookahead.steps, 6);
   ASSERT_TRUE(client.OnAnswer(r.id, 0.08, Horizon(0.5, 6), "s1"));
-  EXPECT_FALSE(client.PlayAt(0.05, Open(), 1).from_horizon);  // not yet applying
-  const Play now = client.PlayAt(0.1, Open(), 1);
+  EXPECT_FALSE(client.PlayAt(0.05, Open(), robot::Twist{}).from_horizon);  // not yet applying
+  const Play now = client.PlayAt(0.1, Open(), robot::Twist{});
   EXPECT_TRUE(now.from_horizon);
   EXPECT_DOUBLE_EQ(now.cmd.v, 0.5);
   EXPECT_EQ(client.Send(0.1).state, "s1");
@@ -65,10 +65,10 @@ TEST(HorizonClientTest, AnAnswerAppliesAtThePeriodItWasPlannedFor) {
 
 TEST(HorizonClientTest, RequestsCarryWhatTheRobotWillDoUntilTheyApply) {
   HorizonClient client(Config());
-  client.PlayAt(0.0, Open(), 1);
+  client.PlayAt(0.0, Open(), robot::Twist{});
   const PendingRequest r1 = client.Send(0.0);
   ASSERT_TRUE(client.OnAnswer(r1.id, 0.1, Horizon(0.5, 6), ""));  // measured: 100 ms
-  const Play p = client.PlayAt(0.1, Open(), 1);
+  const Play p = client.PlayAt(0.1, Open(), robot::Twist{});
   const PendingRequest r2 = client.Send(0.1);
   // Planned for 0.1 + 0.1 (the measured round trip, mean + 2 deviations = 0.1 + 0.1 = 0.2 s,
   // four periods): this period's command, then the horizon's steps 1..3.
@@ -86,10 +86,10 @@ TEST(HorizonClientTest, LostAnswersAreRiddenOutThenTheRobotStops) {
   // Every later answer is lost: the horizon (0.1 .. 0.4 s) plays on, then zero.
   for (int k = 2; k < 8; ++k) {
     const double t = 0.05 * k;
-    EXPECT_TRUE(client.PlayAt(t, Open(), 1).from_horizon) << t;
+    EXPECT_TRUE(client.PlayAt(t, Open(), robot::Twist{}).from_horizon) << t;
     if (client.CanSend(t)) client.Send(t);
   }
-  const Play after = client.PlayAt(0.40, Open(), 1);
+  const Play after = client.PlayAt(0.40, Open(), robot::Twist{});
   EXPECT_FALSE(after.from_horizon);
   EXPECT_EQ(after.cmd.v, 0.0);
   EXPECT_EQ(after.cmd.w, 0.0);
@@ -101,7 +101,7 @@ TEST(HorizonClientTest, ReorderedAndAbandonedAnswersAreDropped) {
   const PendingRequest b = client.Send(0.05);
   ASSERT_TRUE(client.OnAnswer(b.id, 0.12, Horizon(0.7, 6), "b"));
   EXPECT_FALSE(client.OnAnswer(a.id, 0.13, Horizon(0.1, 6), "a"));  // older than b
-  EXPECT_DOUBLE_EQ(client.PlayAt(0.15, Open(), 1).cmd.v, 0.7);
+  EXPECT_DOUBLE_EQ(client.PlayAt(0.15, Open(), robot::Twist{}).cmd.v, 0.7);
   EXPECT_EQ(client.Send(0.15).state, "b");
   EXPECT_FALSE(client.OnAnswer(12345, 0.2, Horizon(0.1, 6), "x"));  // never sent
 }
@@ -128,14 +128,13 @@ TEST(HorizonClientTest, TheOnboardCheckSlowsAFullSpeedHorizonAtAWall) {
   planning::Scan wall = Open();
   for (int i = 0; i < wall.layout.beams; ++i) {
     const double c = std::cos(wall.layout.BeamAngle(i));
-    if (c > 0.05) wall.ranges[static_cast<size_t>(i)] = static_cast<float>(0.6 / c);
+    if (c > 0.05) wall.ranges[static_cast<size_t>(i)] = static_cast<float>(0.92 / c);
   }
-  const Play p = client.PlayAt(0.1, wall, 1);
+  // At 1.5 m/s, 2 m/s for a period and then braking would not stop short of the wall.
+  const Play p = client.PlayAt(0.1, wall, robot::Twist{1.5, 0.0});
   EXPECT_TRUE(p.from_horizon);
-  // 0.3 s at 2 m/s would put the front (0.24 m ahead with the margin) into the wall at 0.6 m.
   EXPECT_EQ(p.checked.verdict, Verdict::kSlowed);
-  EXPECT_LT(0.24 + 0.3 * p.cmd.v, 0.6);
-  EXPECT_GT(p.cmd.v, 0.5);
+  EXPECT_LT(p.cmd.v, 1.6);
 }
 
 TEST(HorizonClientTest, ResetForgetsTheHorizonAndTheState) {
@@ -143,7 +142,7 @@ TEST(HorizonClientTest, ResetForgetsTheHorizonAndTheState) {
   const PendingRequest r = client.Send(0.0);
   ASSERT_TRUE(client.OnAnswer(r.id, 0.05, Horizon(0.5, 6), "s"));
   client.Reset();
-  EXPECT_FALSE(client.PlayAt(0.1, Open(), 1).from_horizon);
+  EXPECT_FALSE(client.PlayAt(0.1, Open(), robot::Twist{}).from_horizon);
   EXPECT_EQ(client.Send(0.1).state, "");
 }
 

@@ -1,0 +1,73 @@
+#include "robot_bridge/pipelined_planning.h"
+
+#include <chrono>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "proto/convert/lookahead.h"
+
+namespace mirage::robot_bridge {
+
+PipelinedPlanning::PipelinedPlanning(const remote::HorizonClientConfig& config,
+                                     AsyncPlanner* planner)
+    : client_(config), planner_(planner) {}
+
+PipelinedCycle PipelinedPlanning::Cycle(double t, const planning::Scan& scan,
+                                        const robot::Twist& measured, v1::PlanRequest* request) {
+  PipelinedCycle out;
+  Collect(t, &out);
+  const remote::Play play = client_.PlayAt(t, scan, measured);
+  out.has_command = play.from_horizon;
+  out.cmd = play.cmd;
+  out.verdict = play.checked.verdict;
+  out.mode = mode_;
+  out.server = server_;
+  if (!play.from_horizon) {
+    out.reason =
+        client_.schedule().newest_request() == 0 ? "no horizon yet" : "the horizon ran out";
+    if (!last_error_.empty()) absl::StrAppend(&out.reason, " (", last_error_, ")");
+  }
+  if (client_.CanSend(t)) Send(t, request);
+  return out;
+}
+
+void PipelinedPlanning::Collect(double t, PipelinedCycle* out) {
+  for (AsyncPlanner::Completion& c : planner_->Poll()) {
+    if (!c.response.ok()) {
+      ++out->errors;
+      client_.OnFailure(c.id);
+      last_error_ = absl::StrCat("server: ", absl::StatusCodeToString(c.response.status().code()),
+                                 ": ", c.response.status().message());
+      continue;
+    }
+    ++out->answers;
+    const v1::PlanResponse& r = *c.response;
+    if (client_.OnAnswer(c.id, t, proto_convert::FromHorizon(r), r.planner_state())) {
+      mode_ = r.mode();
+      server_ = c.server;
+      last_error_.clear();
+    }
+    out->rtt_ms = 1e3 * client_.rtt().smoothed();
+  }
+}
+
+void PipelinedPlanning::Send(double t, v1::PlanRequest* request) {
+  const remote::PendingRequest pending = client_.Send(t);
+  proto_convert::ToLookaheadProto(pending.lookahead, request->mutable_lookahead());
+  request->set_planner_state(pending.state);
+  // Useless once its horizon would have ended; the server drops it past that.
+  const double life_s =
+      pending.apply_at - t + client_.config().period_s * client_.config().horizon_steps;
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::microseconds(static_cast<int64_t>(life_s * 1e6));
+  if (!planner_->Submit(pending.id, *request, deadline)) client_.OnFailure(pending.id);
+}
+
+void PipelinedPlanning::Reset() {
+  client_.Reset();
+  mode_ = v1::MODE_UNSPECIFIED;
+  last_error_.clear();
+}
+
+}  // namespace mirage::robot_bridge
