@@ -15,6 +15,9 @@
 #include "core/common/percentile.h"
 #include "core/common/rng.h"
 #include "core/planning/planner_factory.h"
+#include "core/remote/onboard_check.h"
+#include "core/remote/plan_ahead.h"
+#include "core/remote/prediction.h"
 #include "core/sim/barn_paths.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/lidar_simulator.h"
@@ -125,6 +128,76 @@ void BM_Dwa(benchmark::State& state) {
   RunCycles(state, **p, true);
 }
 BENCHMARK(BM_Dwa);
+
+// Planning across a link (docs/remote_planning.md): the robot 0.15 m on and turned 0.1 rad by
+// the time the answer applies (two 50 ms periods in flight), a 10-step horizon.
+remote::Lookahead TwoPeriodsAhead() {
+  remote::Lookahead a;
+  a.in_flight = {{{1.5, 1.0}, 0.05}, {{1.5, 1.0}, 0.05}};
+  a.steps = 10;
+  a.period_s = 0.05;
+  return a;
+}
+
+void RunAhead(benchmark::State& state, const planning::Planner& planner) {
+  const std::vector<planning::PlanInput>& inputs = Inputs();
+  const remote::Lookahead ahead = TwoPeriodsAhead();
+  std::vector<double> us;
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    absl::StatusOr<remote::PlanAheadOutput> out = remote::PlanAhead(planner, inputs[k], ahead);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(out);
+    if (!out.ok()) {
+      state.SkipWithError(std::string(out.status().message()).c_str());
+      return;
+    }
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    k = (k + 1) % inputs.size();
+  }
+  state.counters["p50_us"] = common::Percentile(&us, 50);
+  state.counters["p99_us"] = common::Percentile(&us, 99);
+}
+
+void BM_PlanAheadHlsdSober(benchmark::State& state) {
+  auto p = planning::MakeModelPlanner(Model("hlsd-1.0"), {});
+  RunAhead(state, **p);
+}
+BENCHMARK(BM_PlanAheadHlsdSober);
+
+void BM_PlanAheadLfh(benchmark::State& state) {
+  auto p = planning::MakeModelPlanner(Model("lfh-1.0"), {});
+  RunAhead(state, **p);
+}
+BENCHMARK(BM_PlanAheadLfh);
+
+// One scan moved to the predicted pose (the server does one per horizon step).
+void BM_MoveScan(benchmark::State& state) {
+  const std::vector<planning::PlanInput>& inputs = Inputs();
+  const geometry::Pose2 to{0.15, 0.01, 0.1};
+  size_t k = 0;
+  for (auto _ : state) {
+    planning::Scan moved = remote::MoveScan(inputs[k].scan, to);
+    benchmark::DoNotOptimize(moved);
+    k = (k + 1) % inputs.size();
+  }
+}
+BENCHMARK(BM_MoveScan);
+
+// The robot's own check of one command (1 m/s, turning) against a BARN scan, robot at 1 m/s.
+void BM_OnboardCheck(benchmark::State& state) {
+  const std::vector<planning::PlanInput>& inputs = Inputs();
+  const planning::SafetyConfig config = remote::OnboardCheckConfig();
+  const remote::Motion motion{{1.0, 0.0}, robot::Limits{}, 0.05};
+  size_t k = 0;
+  for (auto _ : state) {
+    remote::Checked c = remote::CheckCommand(config, inputs[k].scan, motion, {1.0, 0.3});
+    benchmark::DoNotOptimize(c);
+    k = (k + 1) % inputs.size();
+  }
+}
+BENCHMARK(BM_OnboardCheck);
 
 }  // namespace
 }  // namespace mirage::bench

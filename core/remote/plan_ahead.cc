@@ -54,7 +54,8 @@ absl::StatusOr<PlanAheadOutput> PlanAhead(const planning::Planner& planner,
   if (absl::Status st = ValidateLookahead(lookahead); !st.ok()) return st;
   PlanAheadOutput out;
   out.predicted = Predict(input.velocity, lookahead.in_flight, limits);
-  absl::StatusOr<planning::PlanOutput> step = planner.Plan(MoveInput(input, out.predicted));
+  const ScanMover mover(input.scan);
+  absl::StatusOr<planning::PlanOutput> step = planner.Plan(MoveInput(input, out.predicted, &mover));
   if (!step.ok()) return step.status();
   out.first = *step;
   out.horizon.reserve(static_cast<size_t>(lookahead.steps));
@@ -66,7 +67,7 @@ absl::StatusOr<PlanAheadOutput> PlanAhead(const planning::Planner& planner,
       continue;
     }
     state = PredictFrom(state, {TimedCommand{step->cmd, lookahead.period_s}}, limits);
-    planning::PlanInput next = MoveInput(input, state);
+    planning::PlanInput next = MoveInput(input, state, &mover);
     next.state = step->state;
     step = planner.Plan(next);
     if (!step.ok()) return step.status();

@@ -27,12 +27,12 @@ void Deposit(const geometry::LidarSpec& layout, long beam, double range, std::ve
   slot = std::min(slot, r);
 }
 
-// The beams strictly inside the new-frame angles of the surface segment a-b get the range at
-// which their ray meets the segment.
-void FillSegment(const geometry::LidarSpec& layout, geometry::Vec2 a, geometry::Vec2 b,
+// The beams strictly inside the new-frame angles ('theta_a', 'theta_b') of the surface segment
+// a-b get the range at which their ray (direction table 'cos', 'sin') meets the segment.
+void FillSegment(const geometry::LidarSpec& layout, geometry::Vec2 a, double theta_a,
+                 geometry::Vec2 b, double theta_b, const double* cos, const double* sin,
                  std::vector<float>* out) {
-  const double theta_a = std::atan2(a.y, a.x);
-  const double span = geometry::NormalizeAngle(std::atan2(b.y, b.x) - theta_a);
+  const double span = geometry::NormalizeAngle(theta_b - theta_a);
   if (std::abs(span) >= 0.5 * M_PI) return;  // the segment passes by the sensor: no surface
   const double fa = FractionalBeam(layout, theta_a);
   const double fb = fa + span / layout.angle_increment;
@@ -40,9 +40,9 @@ void FillSegment(const geometry::LidarSpec& layout, geometry::Vec2 a, geometry::
   const double last = std::ceil(std::max(fa, fb)) - 1.0;
   if (last < first || last - first + 1.0 > kMaxSegmentBeams) return;
   const geometry::Vec2 e = b - a;
-  for (double j = first; j <= last; j += 1.0) {
-    const double theta = layout.BeamAngle(static_cast<int>(j));
-    const geometry::Vec2 d{std::cos(theta), std::sin(theta)};
+  for (double j = std::max(first, 0.0); j <= last && j < layout.beams; j += 1.0) {
+    const auto i = static_cast<size_t>(j);
+    const geometry::Vec2 d{cos[i], sin[i]};
     const double denom = d.Cross(e);
     if (std::abs(denom) < 1e-12) continue;
     const double t = a.Cross(e) / denom;  // the ray t * d meets a + s * e
@@ -73,34 +73,56 @@ PredictedState Predict(robot::Twist velocity, const std::vector<TimedCommand>& c
   return PredictFrom(PredictedState{geometry::Pose2{}, velocity}, commands, limits);
 }
 
-planning::Scan MoveScan(const planning::Scan& scan, const geometry::Pose2& pose) {
-  const geometry::LidarSpec& layout = scan.layout;
-  planning::Scan out{layout, std::vector<float>(static_cast<size_t>(layout.beams), kNoReturn)};
-  const geometry::Pose2 sensor = pose.Compose(layout.mount);
-  std::vector<geometry::Vec2> base(scan.ranges.size());   // returns, old base frame
-  std::vector<geometry::Vec2> moved(scan.ranges.size());  // returns, new sensor frame
-  std::vector<char> hit(scan.ranges.size(), 0);
+ScanMover::ScanMover(const planning::Scan& scan)
+    : layout_(scan.layout),
+      base_(scan.ranges.size()),
+      hit_(scan.ranges.size(), 0),
+      linked_(scan.ranges.size(), 0),
+      cos_(scan.ranges.size()),
+      sin_(scan.ranges.size()) {
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double a = layout_.BeamAngle(static_cast<int>(i));
+    cos_[i] = std::cos(a);
+    sin_[i] = std::sin(a);
     const double r = scan.ranges[i];
-    if (!(r >= layout.range_min && r <= layout.range_max)) continue;  // no return
-    const double a = layout.BeamAngle(static_cast<int>(i));
-    base[i] = layout.mount.Transform({r * std::cos(a), r * std::sin(a)});
-    moved[i] = sensor.InverseTransform(base[i]);
-    hit[i] = 1;
-    const double beam = std::round(FractionalBeam(layout, std::atan2(moved[i].y, moved[i].x)));
-    Deposit(layout, static_cast<long>(beam), moved[i].Norm(), &out.ranges);
+    if (!(r >= layout_.range_min && r <= layout_.range_max)) continue;  // no return
+    base_[i] = layout_.mount.Transform({r * cos_[i], r * sin_[i]});
+    hit_[i] = 1;
   }
-  for (size_t i = 0; i + 1 < scan.ranges.size(); ++i) {
-    if (hit[i] && hit[i + 1] && (base[i + 1] - base[i]).Norm() < kSurfaceGap) {
-      FillSegment(layout, moved[i], moved[i + 1], &out.ranges);
+  for (size_t i = 0; i + 1 < base_.size(); ++i) {
+    linked_[i] = hit_[i] && hit_[i + 1] && (base_[i + 1] - base_[i]).Norm() < kSurfaceGap;
+  }
+}
+
+planning::Scan ScanMover::Move(const geometry::Pose2& pose) const {
+  planning::Scan out{layout_, std::vector<float>(static_cast<size_t>(layout_.beams), kNoReturn)};
+  const geometry::Pose2 sensor = pose.Compose(layout_.mount);
+  std::vector<geometry::Vec2> moved(base_.size());  // returns, new sensor frame
+  std::vector<double> theta(base_.size());          // and their directions
+  for (size_t i = 0; i < base_.size(); ++i) {
+    if (!hit_[i]) continue;
+    moved[i] = sensor.InverseTransform(base_[i]);
+    theta[i] = std::atan2(moved[i].y, moved[i].x);
+    const double beam = std::round(FractionalBeam(layout_, theta[i]));
+    Deposit(layout_, static_cast<long>(beam), moved[i].Norm(), &out.ranges);
+  }
+  for (size_t i = 0; i + 1 < base_.size(); ++i) {
+    if (linked_[i]) {
+      FillSegment(layout_, moved[i], theta[i], moved[i + 1], theta[i + 1], cos_.data(), sin_.data(),
+                  &out.ranges);
     }
   }
   return out;
 }
 
-planning::PlanInput MoveInput(const planning::PlanInput& input, const PredictedState& state) {
+planning::Scan MoveScan(const planning::Scan& scan, const geometry::Pose2& pose) {
+  return ScanMover(scan).Move(pose);
+}
+
+planning::PlanInput MoveInput(const planning::PlanInput& input, const PredictedState& state,
+                              const ScanMover* mover) {
   planning::PlanInput out;
-  out.scan = MoveScan(input.scan, state.pose);
+  out.scan = mover != nullptr ? mover->Move(state.pose) : MoveScan(input.scan, state.pose);
   out.goal = state.pose.InverseTransform(geometry::ClampNorm(input.goal, kFarPoint));
   out.velocity = state.velocity;
   out.global_path.reserve(input.global_path.size());

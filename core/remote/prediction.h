@@ -42,11 +42,29 @@ inline constexpr double kSurfaceGap = 0.15;  // metres
 inline constexpr int kMaxSegmentBeams = 32;
 planning::Scan MoveScan(const planning::Scan& scan, const geometry::Pose2& pose);
 
-// 'input' as seen from the predicted state: the scan moved (MoveScan), the goal and the path in
-// the new frame, the velocity replaced by the predicted one. Goals and path points are first
-// brought within kFarPoint metres (their direction kept exactly), so no coordinate overflows.
+// MoveScan for one scan and many poses (a horizon's steps): the returns, which of them lie on
+// one surface and the beams' directions are worked out once.
+class ScanMover {
+ public:
+  // 'scan' must be valid (ValidatePlanInput).
+  explicit ScanMover(const planning::Scan& scan);
+  planning::Scan Move(const geometry::Pose2& pose) const;
+
+ private:
+  geometry::LidarSpec layout_;
+  std::vector<geometry::Vec2> base_;  // each beam's return in the base frame
+  std::vector<char> hit_;             // the beam has a return
+  std::vector<char> linked_;          // beams i and i + 1 lie on one surface
+  std::vector<double> cos_, sin_;     // beam directions, sensor frame
+};
+
+// 'input' as seen from the predicted state: the scan moved (MoveScan, by 'mover' when given: one
+// made from input.scan), the goal and the path in the new frame, the velocity replaced by the
+// predicted one. Goals and path points are first brought within kFarPoint metres (their
+// direction kept exactly), so no coordinate overflows.
 inline constexpr double kFarPoint = 1e6;  // metres
-planning::PlanInput MoveInput(const planning::PlanInput& input, const PredictedState& state);
+planning::PlanInput MoveInput(const planning::PlanInput& input, const PredictedState& state,
+                              const ScanMover* mover = nullptr);
 
 }  // namespace mirage::remote
 
