@@ -69,29 +69,38 @@ std::shared_ptr<const nn::Model> Model(const std::string& name) {
   return std::make_shared<const nn::Model>(*std::move(m));
 }
 
-void RunCycles(benchmark::State& state, const planning::Planner& planner, bool with_path) {
-  const std::vector<planning::PlanInput>& inputs = Inputs();
-  std::vector<planning::PlanInput> local = inputs;
-  if (!with_path) {
-    for (planning::PlanInput& in : local) in.global_path.clear();
-  }
+// Times 'plan(k)' for k cycling over 'count' inputs; records the per-cycle p50 and p99. 'plan'
+// returns a status (an error ends the benchmark with it).
+template <typename Plan>
+void TimeCycles(benchmark::State& state, size_t count, Plan plan) {
   std::vector<double> us;
   size_t k = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    absl::StatusOr<planning::PlanOutput> out = planner.Plan(local[k]);
+    const absl::Status st = plan(k);
     const auto t1 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(out);
-    if (!out.ok()) {
-      state.SkipWithError(std::string(out.status().message()).c_str());
+    if (!st.ok()) {
+      state.SkipWithError(std::string(st.message()).c_str());
       return;
     }
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    k = (k + 1) % local.size();
+    k = (k + 1) % count;
   }
   state.counters["p50_us"] = common::Percentile(&us, 50);
   state.counters["p99_us"] = common::Percentile(&us, 99);
   state.SetItemsProcessed(state.iterations());
+}
+
+void RunCycles(benchmark::State& state, const planning::Planner& planner, bool with_path) {
+  std::vector<planning::PlanInput> local = Inputs();
+  if (!with_path) {
+    for (planning::PlanInput& in : local) in.global_path.clear();
+  }
+  TimeCycles(state, local.size(), [&](size_t k) {
+    absl::StatusOr<planning::PlanOutput> out = planner.Plan(local[k]);
+    benchmark::DoNotOptimize(out);
+    return out.status();
+  });
 }
 
 void BM_HlsdSober(benchmark::State& state) {
@@ -142,22 +151,11 @@ remote::Lookahead TwoPeriodsAhead() {
 void RunAhead(benchmark::State& state, const planning::Planner& planner) {
   const std::vector<planning::PlanInput>& inputs = Inputs();
   const remote::Lookahead ahead = TwoPeriodsAhead();
-  std::vector<double> us;
-  size_t k = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+  TimeCycles(state, inputs.size(), [&](size_t k) {
     absl::StatusOr<remote::PlanAheadOutput> out = remote::PlanAhead(planner, inputs[k], ahead);
-    const auto t1 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(out);
-    if (!out.ok()) {
-      state.SkipWithError(std::string(out.status().message()).c_str());
-      return;
-    }
-    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    k = (k + 1) % inputs.size();
-  }
-  state.counters["p50_us"] = common::Percentile(&us, 50);
-  state.counters["p99_us"] = common::Percentile(&us, 99);
+    return out.status();
+  });
 }
 
 void BM_PlanAheadHlsdSober(benchmark::State& state) {
