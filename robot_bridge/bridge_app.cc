@@ -70,6 +70,12 @@ absl::StatusOr<std::unique_ptr<BridgeApp>> BridgeApp::Create(const BridgeAppOpti
   if (!s.ok()) return s.status();
   ApplyFlags(options, &*s);
   if (absl::Status f = ApplyLinkFlag(options, &*s); !f.ok()) return f;
+  // The new link's horizons are on the robot's clock and its requests' deadlines on the wall
+  // clock: a simulated robot must run in real time for them to agree.
+  if (s->loop.link_mode != LinkMode::kSync && options.robot == "sim" && !s->sim.real_time) {
+    return absl::InvalidArgumentError(
+        "link mode predictive or auto with the simulated robot needs --real-time (sim.real_time)");
+  }
   if (absl::Status v = s->Validate(); !v.ok()) return v;
   if (!RobotIsBuiltIn(options.robot)) {
     return absl::InvalidArgumentError(

@@ -45,8 +45,10 @@ absl::Status ControlLoopConfig::Validate() const {
   if (absl::Status s = limits.Validate(); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("limits: ", s.message()));
   }
-  if (absl::Status s = HorizonConfig().Validate(); !s.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("link: ", s.message()));
+  if (link_mode != LinkMode::kSync) {  // the old link has no horizon (and any rate_hz)
+    if (absl::Status s = HorizonConfig().Validate(); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("link: ", s.message()));
+    }
   }
   return navigator.Validate();
 }
@@ -254,15 +256,19 @@ void ControlLoop::Drive(const v1::PlanResponse& response, const OdometryReading&
 bool ControlLoop::Pipelined() const {
   if (!pipelined_) return false;
   if (config_.link_mode == LinkMode::kPredictive) return true;
-  // kAuto: the old link while its round trip (mean + 2 deviations) fits the deadline and it
-  // has not missed three in a row.
-  return deadline_misses_ >= 3 ||
-         (sync_rtt_.samples() > 0 && sync_rtt_.Expected() > config_.request_deadline_s());
+  // kAuto: the old link while its round trip (mean + 2 deviations, over at least 8 answers)
+  // fits the deadline and it has not missed three in a row; then the new one, for good.
+  if (!switched_) {
+    switched_ = deadline_misses_ >= 3 ||
+                (sync_rtt_.samples() >= 8 && sync_rtt_.Expected() > config_.request_deadline_s());
+  }
+  return switched_;
 }
 
 void ControlLoop::DrivePipelined(double t, const ScanReading& scan, const OdometryReading& odom) {
   ++stats_.pipelined;
-  const PipelinedCycle c = pipelined_->Cycle(t, scan.scan, odom.velocity, &request_);
+  const PipelinedCycle c =
+      pipelined_->Cycle(t, scan.scan, t - scan.stamp, odom.velocity, &request_);
   stats_.request_errors += c.errors;
   if (c.answers > 0) {
     report_.request_ms = c.rtt_ms;
@@ -275,6 +281,11 @@ void ControlLoop::DrivePipelined(double t, const ScanReading& scan, const Odomet
   if (c.verdict == remote::Verdict::kSlowed) ++stats_.onboard_slowed;
   if (c.verdict == remote::Verdict::kTurning || c.verdict == remote::Verdict::kStopped) {
     ++stats_.onboard_stopped;
+  }
+  if (c.verdict == remote::Verdict::kStopped || !std::isfinite(c.cmd.v) ||
+      !std::isfinite(c.cmd.w)) {
+    Halt(CycleState::kStopped, "onboard check: no safe command in the newest scan");
+    return;
   }
   DriveCommand(c.cmd, c.mode, c.server, odom);
 }

@@ -186,6 +186,7 @@ class ControlLoop {
   std::unique_ptr<PipelinedPlanning> pipelined_;  // the new link (not with kSync)
   remote::RttEstimator sync_rtt_;                 // kAuto: the old link's round trips
   int deadline_misses_ = 0;                       // kAuto: in a row on the old link
+  mutable bool switched_ = false;                 // kAuto: on the new link for good
 };
 
 }  // namespace mirage::robot_bridge

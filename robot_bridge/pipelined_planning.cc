@@ -1,6 +1,8 @@
 #include "robot_bridge/pipelined_planning.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -13,11 +15,18 @@ PipelinedPlanning::PipelinedPlanning(const remote::HorizonClientConfig& config,
                                      AsyncPlanner* planner)
     : client_(config), planner_(planner) {}
 
-PipelinedCycle PipelinedPlanning::Cycle(double t, const planning::Scan& scan,
+PipelinedCycle PipelinedPlanning::Cycle(double raw_t, const planning::Scan& scan, double scan_age_s,
                                         const robot::Twist& measured, v1::PlanRequest* request) {
+  if (!started_) {
+    origin_ = raw_t;
+    started_ = true;
+  }
+  const double period = client_.config().period_s;
+  const double t = origin_ + std::round((raw_t - origin_) / period) * period;
+  const double age = std::max(0.0, scan_age_s + (raw_t - t));
   PipelinedCycle out;
   Collect(t, &out);
-  const remote::Play play = client_.PlayAt(t, scan, measured);
+  const remote::Play play = client_.PlayAt(t, scan, measured, age);
   out.has_command = play.from_horizon;
   out.cmd = play.cmd;
   out.verdict = play.checked.verdict;
@@ -28,7 +37,7 @@ PipelinedCycle PipelinedPlanning::Cycle(double t, const planning::Scan& scan,
         client_.schedule().newest_request() == 0 ? "no horizon yet" : "the horizon ran out";
     if (!last_error_.empty()) absl::StrAppend(&out.reason, " (", last_error_, ")");
   }
-  if (client_.CanSend(t)) Send(t, request);
+  if (client_.CanSend(t)) Send(t, age, request);
   return out;
 }
 
@@ -43,17 +52,27 @@ void PipelinedPlanning::Collect(double t, PipelinedCycle* out) {
     }
     ++out->answers;
     const v1::PlanResponse& r = *c.response;
+    if (!r.has_predicted_pose()) {  // a server that ignored the lookahead: planned for the scan
+      ++out->errors;
+      client_.OnFailure(c.id);
+      last_error_ = "the server answered without a horizon (does it plan ahead?)";
+      continue;
+    }
+    const int64_t malformed = client_.malformed();
     if (client_.OnAnswer(c.id, t, proto_convert::FromHorizon(r), r.planner_state())) {
       mode_ = r.mode();
       server_ = c.server;
       last_error_.clear();
+    } else if (client_.malformed() > malformed) {
+      ++out->errors;
+      last_error_ = "a malformed horizon (not the steps asked for, or not finite): dropped";
     }
-    out->rtt_ms = 1e3 * client_.rtt().smoothed();
+    out->rtt_ms = 1e3 * client_.last_rtt_s();
   }
 }
 
-void PipelinedPlanning::Send(double t, v1::PlanRequest* request) {
-  const remote::PendingRequest pending = client_.Send(t);
+void PipelinedPlanning::Send(double t, double scan_age_s, v1::PlanRequest* request) {
+  const remote::PendingRequest pending = client_.Send(t, scan_age_s);
   proto_convert::ToLookaheadProto(pending.lookahead, request->mutable_lookahead());
   request->set_planner_state(pending.state);
   // Useless once its horizon would have ended; the server drops it past that.

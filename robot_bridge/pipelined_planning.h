@@ -21,7 +21,7 @@ struct PipelinedCycle {
   std::string reason;                    // when !has_command: why
   int answers = 0;                       // answers that arrived this cycle (accepted or not)
   int errors = 0;                        // requests that failed this cycle
-  double rtt_ms = 0.0;                   // the newest arrived answer's round trip (0: none)
+  double rtt_ms = 0.0;                   // the newest arrived answer's own round trip (0: none)
 };
 
 // The bridge's side of the new link (docs/remote_planning.md): remote::HorizonClient on robot
@@ -34,24 +34,28 @@ class PipelinedPlanning {
   PipelinedPlanning(const remote::HorizonClientConfig& config, AsyncPlanner* planner);
 
   // One cycle at robot time 't' (seconds, the robot's clock) with the newest valid 'scan' and
-  // the measured velocity (for the onboard check);
+  // its age (how long before 't' it was taken) and the measured velocity (for the prediction
+  // and the onboard check); 't' is snapped to the grid of periods of the first cycle, so a
+  // loop woken a little early or late still meets its horizons' steps;
   // 'request' is this cycle's PlanRequest (scan, goal, path, velocity): its lookahead and
   // planner state are filled here before it is sent.
-  PipelinedCycle Cycle(double t, const planning::Scan& scan, const robot::Twist& measured,
-                       v1::PlanRequest* request);
+  PipelinedCycle Cycle(double t, const planning::Scan& scan, double scan_age_s,
+                       const robot::Twist& measured, v1::PlanRequest* request);
   // Forgets the horizons and the planner state (a new goal, a safety stop).
   void Reset();
   const remote::HorizonClient& client() const { return client_; }
 
  private:
   void Collect(double t, PipelinedCycle* out);
-  void Send(double t, v1::PlanRequest* request);
+  void Send(double t, double scan_age_s, v1::PlanRequest* request);
 
   remote::HorizonClient client_;
   AsyncPlanner* planner_;
   v1::Mode mode_ = v1::MODE_UNSPECIFIED;  // of the newest accepted answer
   std::string server_;
   std::string last_error_;
+  double origin_ = 0.0;  // the first cycle's time: the period grid
+  bool started_ = false;
 };
 
 }  // namespace mirage::robot_bridge

@@ -280,7 +280,8 @@ int RunEval(const EvalOptions& o) {
       proto_convert::LoadNavigationConfig(o.navigation_config, config.navigator);
   if (!navigator.ok()) return ReportError("eval", navigator.status());
   config.navigator = *navigator;
-  if (absl::Status s = ApplyLinkOptions(o.link, &config.link); !s.ok()) {
+  if (absl::Status s = ApplyLinkOptions(o.link, config.episode.control_period, &config.link);
+      !s.ok()) {
     return ReportError("eval", s);
   }
   for (const absl::Status& s : {config.episode.Validate(), config.navigator.Validate()}) {

@@ -32,7 +32,7 @@ void AddLinkOptions(CLI::App* cmd, LinkOptions* o) {
       ->capture_default_str();
 }
 
-absl::Status ApplyLinkOptions(const LinkOptions& o, eval::LinkSimConfig* link) {
+absl::Status ApplyLinkOptions(const LinkOptions& o, double period_s, eval::LinkSimConfig* link) {
   if (absl::Status st = eval::ParseLinkMode(o.mode, &link->mode); !st.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("--link-mode: ", st.message()));
   }
@@ -58,7 +58,7 @@ absl::Status ApplyLinkOptions(const LinkOptions& o, eval::LinkSimConfig* link) {
   link->deadline_fraction = o.deadline_fraction;
   link->horizon.horizon_steps = o.horizon_steps;
   link->horizon.max_in_flight = o.max_in_flight;
-  return link->Validate();
+  return link->Validate(period_s);
 }
 
 }  // namespace mirage::client

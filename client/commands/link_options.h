@@ -26,7 +26,9 @@ struct LinkOptions {
 void AddLinkOptions(CLI::App* cmd, LinkOptions* options);
 // The link of 'options' into 'link'; InvalidArgument naming the flag for a bad value, and for
 // link settings given with --link-mode none.
-absl::Status ApplyLinkOptions(const LinkOptions& options, eval::LinkSimConfig* link);
+// 'period_s': the control period the horizon's steps take.
+absl::Status ApplyLinkOptions(const LinkOptions& options, double period_s,
+                              eval::LinkSimConfig* link);
 
 }  // namespace mirage::client
 

@@ -40,7 +40,7 @@ absl::Status ParseLinkMode(absl::string_view name, LinkMode* out) {
       absl::StrCat("unknown link mode '", name, "' (none, sync, predictive or auto)"));
 }
 
-absl::Status LinkSimConfig::Validate() const {
+absl::Status LinkSimConfig::Validate(double period_s) const {
   if (absl::Status st = up.Validate(); !st.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("link up: ", st.message()));
   }
@@ -50,7 +50,10 @@ absl::Status LinkSimConfig::Validate() const {
   if (!(deadline_fraction > 0.0 && deadline_fraction <= 1.0)) {
     return absl::InvalidArgumentError("link deadline_fraction must be in (0, 1]");
   }
-  return horizon.Validate();
+  if (mode != LinkMode::kPredictive && mode != LinkMode::kAuto) return absl::OkStatus();
+  remote::HorizonClientConfig h = horizon;
+  h.period_s = period_s;
+  return h.Validate();
 }
 
 namespace {
@@ -112,10 +115,15 @@ class LinkRun {
   double Deadline() const {
     return config_.link.deadline_fraction * config_.episode.control_period;
   }
-  bool Predictive() const {
-    return config_.link.mode == LinkMode::kPredictive ||
-           (config_.link.mode == LinkMode::kAuto && rtt_.samples() > 0 &&
-            rtt_.Expected() > Deadline());
+  // kAuto as the bridge runs it: the old link until its round trip (mean + 2 deviations, over
+  // at least 8 answers) outgrows the deadline or three deadlines are missed in a row; then the
+  // new one, for good.
+  bool Predictive() {
+    if (config_.link.mode == LinkMode::kPredictive) return true;
+    if (config_.link.mode == LinkMode::kAuto && !switched_) {
+      switched_ = misses_ >= 3 || (rtt_.samples() >= 8 && rtt_.Expected() > Deadline());
+    }
+    return switched_;
   }
   // The round trip of a request sent at 't' (nullopt: the link lost it one way or the other).
   std::optional<double> RoundTrip(double t) {
@@ -141,6 +149,7 @@ class LinkRun {
     auto switch_at = [&](double s) {
       return std::min(substeps, static_cast<int>(std::ceil(s / episode_.substep_s() - 1e-9)));
     };
+    misses_ = !rtt || *rtt > Deadline() ? misses_ + 1 : 0;
     if (!rtt || *rtt > Deadline()) {
       if (rtt) ++record_->link.late;
       input->state.clear();
@@ -174,7 +183,10 @@ class LinkRun {
     const remote::Play play = client_.PlayAt(t, input->scan, input->velocity);
     if (!play.from_horizon) ++record_->link.horizon_stops;
     if (play.checked.verdict == remote::Verdict::kSlowed) ++record_->link.onboard_slowed;
-    if (play.checked.verdict == remote::Verdict::kStopped) ++record_->link.onboard_stopped;
+    if (play.checked.verdict == remote::Verdict::kTurning ||
+        play.checked.verdict == remote::Verdict::kStopped) {
+      ++record_->link.onboard_stopped;
+    }
     if (client_.CanSend(t)) Request(t, input);
     Drive(0, play.cmd);
   }
@@ -216,6 +228,8 @@ class LinkRun {
   std::vector<Answer> answers_;
   std::vector<double> rtts_;
   robot::Twist last_;
+  bool switched_ = false;  // kAuto: on the new link
+  int misses_ = 0;         // kAuto: late or lost answers in a row on the old link
 };
 
 }  // namespace

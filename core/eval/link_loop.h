@@ -30,9 +30,9 @@ struct LinkSimConfig {
   sim::LinkConfig down;                 // planner -> robot
   double deadline_fraction = 0.8;       // kSync: the bridge's deadline
   remote::HorizonClientConfig horizon;  // kPredictive (its period is the control period's)
-  // InvalidArgument naming the field unless both directions and the horizon are valid and
-  // deadline_fraction is in (0, 1].
-  absl::Status Validate() const;
+  // InvalidArgument naming the field unless both directions and the horizon (with the control
+  // period 'period_s') are valid and deadline_fraction is in (0, 1].
+  absl::Status Validate(double period_s = 0.05) const;
 };
 
 // What the link did in one run.
@@ -43,7 +43,7 @@ struct LinkStats {
   int dropped = 0;            // kPredictive: answers too old, reordered or abandoned
   int horizon_stops = 0;      // kPredictive: cycles with no horizon covering now (zero command)
   int onboard_slowed = 0;     // cycles whose command the robot's check slowed
-  int onboard_stopped = 0;    // cycles whose command the robot's check stopped
+  int onboard_stopped = 0;    // cycles whose command the robot's check turned or stopped
   int predictive_cycles = 0;  // cycles run in predictive mode (kAuto: how often it switched on)
   double rtt_p50_ms = 0.0;    // measured round trips (answers that arrived)
   double rtt_p99_ms = 0.0;

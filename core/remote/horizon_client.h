@@ -59,22 +59,29 @@ class HorizonClient {
   // The command for the period starting at 'now', checked against 'scan' (valid, the newest)
   // for the robot moving at 'measured' (CheckCommand: follow it a period, then brake).
   // Remembered as the first command of the next request.
-  Play PlayAt(double now, const planning::Scan& scan, const robot::Twist& measured);
+  Play PlayAt(double now, const planning::Scan& scan, const robot::Twist& measured,
+              double scan_age_s = 0.0);
   // Whether a request may go at 'now': fewer than max_in_flight outstanding, after abandoning
   // those whose horizon would already have ended (their answers would be dropped).
   bool CanSend(double now);
-  // The next request, sent at 'now' (after PlayAt for this period); it counts as in flight.
-  PendingRequest Send(double now);
-  // The answer to request 'id' arrived at 'now'. False when it is dropped: unknown (abandoned)
-  // id, older than an accepted answer, or its horizon is over. Its round trip is measured
-  // either way.
+  // The next request, sent at 'now' (after PlayAt for this period) with a scan taken
+  // 'scan_age_s' before now; it counts as in flight.
+  PendingRequest Send(double now, double scan_age_s = 0.0);
+  // The answer to request 'id' arrived at 'now'. False when it is dropped: unknown (abandoned,
+  // or sent before a Reset) id, a horizon that is not the steps asked for or not finite
+  // (malformed(): a server to distrust), older than an accepted answer, or its horizon is over.
+  // Its round trip is measured either way; an abandoned request counts as its age then.
   bool OnAnswer(uint64_t id, double now, const std::vector<robot::Twist>& horizon,
                 const std::string& state);
   // Request 'id' failed (an error, a deadline): its slot is free.
   void OnFailure(uint64_t id);
-  // Forgets the horizons and the planner state (a new goal, a safety stop); requests in flight
-  // stay numbered, so their answers count as old.
+  // Forgets the horizons, the planner state and the requests in flight (a new goal, a safety
+  // stop): their answers, planned for before, are dropped as unknown.
   void Reset();
+  // The round trip of the newest answer that arrived (0 before any), seconds.
+  double last_rtt_s() const { return last_rtt_s_; }
+  // Answers dropped as malformed (wrong step count, non-finite commands).
+  int64_t malformed() const { return malformed_; }
 
   const RttEstimator& rtt() const { return rtt_; }
   int in_flight() const { return static_cast<int>(pending_.size()); }
@@ -83,6 +90,7 @@ class HorizonClient {
 
  private:
   double HorizonS() const { return config_.period_s * config_.horizon_steps; }
+  static bool WellFormed(const std::vector<robot::Twist>& horizon, int steps);
 
   HorizonClientConfig config_;
   CommandSchedule schedule_;
@@ -92,6 +100,9 @@ class HorizonClient {
   std::string state_;
   double played_at_ = -1.0;  // the period the last PlayAt was for
   robot::Twist played_;
+  robot::Twist previous_;  // what was played the period before
+  double last_rtt_s_ = 0.0;
+  int64_t malformed_ = 0;
 };
 
 }  // namespace mirage::remote

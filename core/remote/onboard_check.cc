@@ -11,8 +11,8 @@ constexpr double kMaxBrakingS = 10.0;  // a robot that has not stopped by then i
 // Whether following 'cmd' for a period and then braking keeps the outline off the scan.
 bool SafeToFollow(const planning::SafetyCheck& check, const Motion& m, robot::Twist cmd,
                   double step_s) {
-  geometry::Pose2 pose;
   robot::Twist v = m.measured;
+  geometry::Pose2 pose = robot::Integrate(geometry::Pose2{}, v, m.since_scan_s);
   for (double t = 0.0; t < kMaxBrakingS;) {
     const robot::Twist target = t < m.period_s - 1e-9 ? cmd : robot::Twist{};
     v = m.limits.Step(v, target, step_s);
@@ -58,6 +58,11 @@ absl::string_view VerdictName(Verdict verdict) {
 
 Checked CheckCommand(const planning::SafetyConfig& config, const planning::Scan& scan,
                      const Motion& motion, robot::Twist cmd) {
+  const bool finite = std::isfinite(cmd.v) && std::isfinite(cmd.w) &&
+                      std::isfinite(motion.measured.v) && std::isfinite(motion.measured.w) &&
+                      std::isfinite(motion.since_scan_s);
+  if (!finite) return Checked{robot::Twist{}, Verdict::kStopped};
+  cmd = motion.limits.Clamp(cmd);
   if (std::optional<Checked> safe = FirstSafe(config, scan, motion, cmd)) return *safe;
   if (config.footprint.padding > 0.0) {
     planning::SafetyConfig bare = config;

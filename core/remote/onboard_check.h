@@ -28,6 +28,7 @@ struct Motion {
   robot::Twist measured;
   robot::Limits limits;
   double period_s = 0.05;
+  double since_scan_s = 0.0;  // how old the scan is: the robot has moved on at 'measured' since
 };
 
 // The robot trusts no network: before a remote command reaches the motors it is checked against
@@ -38,7 +39,11 @@ struct Motion {
 // as the LfH deployment's check). A command that fails is slowed (v x slow_factor down to
 // min_speed), turned in place, or stopped - whatever the server said. When nothing clears the
 // footprint's padding (the robot is already inside it, next to a post), the same is tried with
-// the bare outline, which may still move the robot away; a stop is the last resort.
+// the bare outline, which may still move the robot away; a stop is the last resort. A command
+// that is not finite is a stop; the others are first clamped into the limits. The motion
+// starts where the robot is now: 'since_scan_s' at the measured velocity past the scan's pose.
+// Outline points outside the scan's field of view are unknown and pass (a 270 degree LiDAR does
+// not see behind the robot: a reverse command is checked only as far as the scan sees).
 // 'config' gives the footprint (with its padding), step_s, slow_factor and min_speed; 'scan'
 // must be valid (planning::ValidatePlanInput). Deterministic.
 Checked CheckCommand(const planning::SafetyConfig& config, const planning::Scan& scan,

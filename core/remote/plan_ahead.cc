@@ -16,33 +16,36 @@ bool WithinSpeed(const robot::Twist& t) {
 
 absl::Status ValidateLookahead(const Lookahead& lookahead) {
   if (lookahead.in_flight.size() > static_cast<size_t>(kMaxInFlight)) {
-    return absl::InvalidArgumentError(absl::StrCat("in_flight has ", lookahead.in_flight.size(),
+    return absl::InvalidArgumentError(absl::StrCat("lookahead.in_flight has ",
+                                                   lookahead.in_flight.size(),
                                                    " commands, at most ", kMaxInFlight));
   }
   double total = 0.0;
   for (size_t i = 0; i < lookahead.in_flight.size(); ++i) {
     const TimedCommand& c = lookahead.in_flight[i];
     if (!WithinSpeed(c.cmd)) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "in_flight[", i, "] command must be finite and within ", planning::kMaxMeasuredSpeed));
+      return absl::InvalidArgumentError(absl::StrCat("lookahead.in_flight[", i,
+                                                     "].cmd must be finite and within ",
+                                                     planning::kMaxMeasuredSpeed));
     }
     if (!(c.duration_s >= 0.0 && c.duration_s <= kMaxInFlightS)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("in_flight[", i, "] duration must be in [0, ", kMaxInFlightS, "] s"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "lookahead.in_flight[", i, "].duration_s must be in [0, ", kMaxInFlightS, "] s"));
     }
     total += c.duration_s;
   }
-  if (total > kMaxInFlightS) {
+  if (total > kMaxInFlightS + 1e-9) {  // a sum of periods may pass 2 s by a rounding error
     return absl::InvalidArgumentError(
-        absl::StrCat("in_flight lasts ", total, " s, at most ", kMaxInFlightS, " s"));
+        absl::StrCat("lookahead.in_flight lasts ", total, " s, at most ", kMaxInFlightS, " s"));
   }
   if (lookahead.steps < 1 || lookahead.steps > kMaxHorizonSteps) {
     return absl::InvalidArgumentError(
-        absl::StrCat("horizon steps must be in [1, ", kMaxHorizonSteps, "]"));
+        absl::StrCat("lookahead.horizon_steps must be in [1, ", kMaxHorizonSteps, "]"));
   }
   if (!(lookahead.period_s >= kMinHorizonPeriodS && lookahead.period_s <= kMaxHorizonPeriodS)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "horizon period must be in [", kMinHorizonPeriodS, ", ", kMaxHorizonPeriodS, "] s"));
+    return absl::InvalidArgumentError(absl::StrCat("lookahead.horizon_period_s must be in [",
+                                                   kMinHorizonPeriodS, ", ", kMaxHorizonPeriodS,
+                                                   "] s"));
   }
   return absl::OkStatus();
 }

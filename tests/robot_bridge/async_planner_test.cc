@@ -115,6 +115,7 @@ TEST_F(AsyncPlannerTest, StoppingWithRequestsInFlightIsBoundedByTheirDeadlines) 
   ASSERT_NE(pool, nullptr);
   ASSERT_TRUE(
       pool->Submit(1, testing::OpenPlanRequest("hlsd-1.0"), Clock::now() + milliseconds(300)));
+  std::this_thread::sleep_for(milliseconds(100));  // a worker has taken it and is waiting
   const Clock::time_point start = Clock::now();
   pool.reset();
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 2.0);

@@ -50,6 +50,20 @@ TEST(BridgeConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file->log_level, d.log_level);
 }
 
+// The old link has no horizon: its rates are not bound by the horizon's period (0.01 s).
+TEST(BridgeConfigTest, TheSyncLinkTakesAnyRateAndThePredictiveOneItsHorizon) {
+  EXPECT_TRUE(ParseBridgeConfig("rate_hz: 500", "fast.textproto").ok());
+  absl::StatusOr<BridgeSettings> p = ParseBridgeConfig(
+      "link { mode: \"predictive\" horizon_steps: 6 max_in_flight: 2 initial_rtt_s: 0.2 }",
+      "p.textproto");
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_EQ(p->loop.link_mode, LinkMode::kPredictive);
+  EXPECT_EQ(p->loop.horizon.horizon_steps, 6);
+  EXPECT_EQ(p->loop.horizon.max_in_flight, 2);
+  EXPECT_EQ(p->loop.horizon.initial_rtt_s, 0.2);
+  EXPECT_FALSE(ParseBridgeConfig("rate_hz: 500 link { mode: \"predictive\" }", "p.textproto").ok());
+}
+
 TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
   absl::StatusOr<BridgeSettings> s = ParseBridgeConfig(
       R"pb(
@@ -112,28 +126,27 @@ TEST_P(BadBridgeConfigTest, IsRejectedNamingTheFileAndTheProblem) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadBridgeConfigTest,
-    ::testing::Values(BadConfig{"rate: 20", "rate"}, BadConfig{"rate_hz: 0", "rate_hz"},
-                      BadConfig{"rate_hz: nan", "rate_hz"}, BadConfig{"policy: \"\"", "policy"},
-                      BadConfig{"deadline_fraction: 1.5", "deadline_fraction"},
-                      BadConfig{"request_timeout_s: -1", "request_timeout_s"},
-                      BadConfig{"request_timeout_s: nan", "request_timeout_s"},
-                      BadConfig{"scan_timeout_s: 0", "scan_timeout_s"},
-                      BadConfig{"odom_timeout_s: -1", "odom_timeout_s"},
-                      BadConfig{"max_speed: -1", "max_speed"},
-                      BadConfig{"limits { v_min: 1 }", "limits"},
-                      BadConfig{"servers { address: \"nohost\" }", "host:port"},
-                      BadConfig{"servers { backoff_initial_s: 0 }", "backoff"},
-                      BadConfig{"servers { tls_cert_file: \"a\" }", "go together"},
-                      BadConfig{"servers { load_balancing: \"grpclb\" }", "round_robin"},
-                      BadConfig{"servers { connect_timeout_s: -1 }", "connect_timeout_s"},
-                      BadConfig{"servers { connect_timeout_s: nan }", "connect_timeout_s"},
-                      BadConfig{"navigation { goal_tolerance: -1 }", "navigation"},
-                      BadConfig{"ros { scan_topic: \"\" }", "topic"},
-                      BadConfig{"ros { laser_x: inf }", "mount"},
-                      BadConfig{"log { level: \"loud\" }", "log.level"},
-                      BadConfig{"link { mode: \"fast\" }", "link.link mode 'fast'"},
-                      BadConfig{"link { horizon_steps: 0 }", "horizon steps"},
-                      BadConfig{"link { max_in_flight: 100 }", "max_in_flight"}));
+    ::testing::Values(
+        BadConfig{"rate: 20", "rate"}, BadConfig{"rate_hz: 0", "rate_hz"},
+        BadConfig{"rate_hz: nan", "rate_hz"}, BadConfig{"policy: \"\"", "policy"},
+        BadConfig{"deadline_fraction: 1.5", "deadline_fraction"},
+        BadConfig{"request_timeout_s: -1", "request_timeout_s"},
+        BadConfig{"request_timeout_s: nan", "request_timeout_s"},
+        BadConfig{"scan_timeout_s: 0", "scan_timeout_s"},
+        BadConfig{"odom_timeout_s: -1", "odom_timeout_s"}, BadConfig{"max_speed: -1", "max_speed"},
+        BadConfig{"limits { v_min: 1 }", "limits"},
+        BadConfig{"servers { address: \"nohost\" }", "host:port"},
+        BadConfig{"servers { backoff_initial_s: 0 }", "backoff"},
+        BadConfig{"servers { tls_cert_file: \"a\" }", "go together"},
+        BadConfig{"servers { load_balancing: \"grpclb\" }", "round_robin"},
+        BadConfig{"servers { connect_timeout_s: -1 }", "connect_timeout_s"},
+        BadConfig{"servers { connect_timeout_s: nan }", "connect_timeout_s"},
+        BadConfig{"navigation { goal_tolerance: -1 }", "navigation"},
+        BadConfig{"ros { scan_topic: \"\" }", "topic"}, BadConfig{"ros { laser_x: inf }", "mount"},
+        BadConfig{"log { level: \"loud\" }", "log.level"},
+        BadConfig{"link { mode: \"fast\" }", "link.link mode 'fast'"},
+        BadConfig{"link { mode: \"predictive\" horizon_steps: 0 }", "lookahead.horizon_steps"},
+        BadConfig{"link { mode: \"auto\" max_in_flight: 100 }", "max_in_flight"}));
 
 }  // namespace
 }  // namespace mirage::robot_bridge

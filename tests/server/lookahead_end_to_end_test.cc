@@ -109,9 +109,10 @@ TEST_F(LookaheadEndToEndTest, BadLookaheadsAreInvalidArgumentNamingTheField) {
   period.mutable_lookahead()->set_horizon_period_s(5.0);
   v1::PlanRequest total = Ahead("dwa", 0.5, 0.0, 1.5, 5);
   *total.mutable_lookahead()->add_in_flight() = total.lookahead().in_flight(0);
-  for (const Case& c : {Case{steps, "horizon steps"}, Case{nan, "in_flight[0] command"},
-                        Case{many, "in_flight has 65"}, Case{period, "horizon period"},
-                        Case{total, "in_flight lasts"}}) {
+  for (const Case& c :
+       {Case{steps, "lookahead.horizon_steps"}, Case{nan, "lookahead.in_flight[0].cmd"},
+        Case{many, "lookahead.in_flight has 65"}, Case{period, "lookahead.horizon_period_s"},
+        Case{total, "lookahead.in_flight lasts"}}) {
     v1::PlanResponse response;
     const grpc::Status st = Plan(c.request, &response);
     EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << c.says;

@@ -38,7 +38,7 @@ TEST(HorizonClientTest, TheDefaultsAreValidAndBadOnesAreNamed) {
   EXPECT_NE(c.Validate().message().find("max_in_flight"), std::string::npos);
   c = HorizonClientConfig{};
   c.horizon_steps = 100;
-  EXPECT_NE(c.Validate().message().find("horizon steps"), std::string::npos);
+  EXPECT_NE(c.Validate().message().find("lookahead.horizon_steps"), std::string::npos);
   c = HorizonClientConfig{};
   c.initial_rtt_s = std::nan("");
   EXPECT_FALSE(c.Validate().ok());
@@ -135,6 +135,59 @@ TEST(HorizonClientTest, TheOnboardCheckSlowsAFullSpeedHorizonAtAWall) {
   EXPECT_TRUE(p.from_horizon);
   EXPECT_EQ(p.checked.verdict, Verdict::kSlowed);
   EXPECT_LT(p.cmd.v, 1.6);
+}
+
+TEST(HorizonClientTest, MalformedHorizonsAreDropped) {
+  HorizonClient client(Config());
+  const PendingRequest a = client.Send(0.0);
+  EXPECT_FALSE(client.OnAnswer(a.id, 0.05, Horizon(0.5, 3), ""));  // 3 steps, 6 asked for
+  const PendingRequest b = client.Send(0.05);
+  std::vector<robot::Twist> nan = Horizon(0.5, 6);
+  nan[2].w = std::nan("");
+  EXPECT_FALSE(client.OnAnswer(b.id, 0.1, nan, ""));
+  const PendingRequest c = client.Send(0.1);
+  std::vector<robot::Twist> inf = Horizon(0.5, 6);
+  inf[0].v = INFINITY;
+  EXPECT_FALSE(client.OnAnswer(c.id, 0.15, inf, ""));
+  EXPECT_EQ(client.malformed(), 3);
+  EXPECT_FALSE(client.PlayAt(0.2, Open(), robot::Twist{}).from_horizon);
+}
+
+TEST(HorizonClientTest, AnswersToRequestsSentBeforeAResetAreDropped) {
+  HorizonClient client(Config());
+  const PendingRequest old_goal = client.Send(0.0);
+  client.Reset();  // a new goal
+  EXPECT_FALSE(client.OnAnswer(old_goal.id, 0.1, Horizon(0.5, 6), "old"));
+  EXPECT_FALSE(client.PlayAt(0.1, Open(), robot::Twist{}).from_horizon);
+  EXPECT_EQ(client.Send(0.1).state, "");
+}
+
+// A link that slows past the horizon: no answer ever comes in time, so every request is
+// abandoned - and each counts as a round trip of at least its age, so the estimate grows and the
+// requests are planned further ahead until they fit.
+TEST(HorizonClientTest, AbandonedRequestsRaiseTheRoundTripEstimate) {
+  HorizonClient client(Config());
+  const double before = client.rtt().Expected();
+  for (int k = 0; k < 40; ++k) {
+    const double t = 0.05 * k;
+    if (client.CanSend(t)) client.Send(t);
+  }
+  EXPECT_GT(client.rtt().Expected(), before + 0.2);
+}
+
+TEST(HorizonClientTest, TheScansAgeIsInFlightToo) {
+  HorizonClient client(Config());
+  const PendingRequest r = client.Send(0.0);
+  ASSERT_TRUE(client.OnAnswer(r.id, 0.1, Horizon(0.5, 6), ""));
+  client.PlayAt(0.1, Open(), robot::Twist{0.5, 0.0});
+  client.PlayAt(0.15, Open(), robot::Twist{0.5, 0.0});
+  // The scan is 30 ms old: the robot drove the previous period's command (0.5) meanwhile.
+  const PendingRequest s = client.Send(0.15, 0.03);
+  ASSERT_GE(s.lookahead.in_flight.size(), 2u);
+  EXPECT_NEAR(s.lookahead.in_flight[0].duration_s, 0.03, 1e-12);
+  EXPECT_DOUBLE_EQ(s.lookahead.in_flight[0].cmd.v, 0.5);
+  EXPECT_NEAR(s.lookahead.in_flight[1].cmd.v, 0.51, 1e-12);  // this period's, as played
+  EXPECT_NEAR(TotalDuration(s.lookahead.in_flight), s.apply_at - 0.15 + 0.03, 1e-9);
 }
 
 TEST(HorizonClientTest, ResetForgetsTheHorizonAndTheState) {

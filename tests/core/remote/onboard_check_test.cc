@@ -90,6 +90,31 @@ TEST(OnboardCheckTest, WithNothingSafeTheCommandIsZero) {
   EXPECT_EQ(VerdictName(Verdict::kTurning), "turning");
 }
 
+TEST(OnboardCheckTest, NonFiniteCommandsStopAndHugeOnesAreClampedFirst) {
+  for (const robot::Twist cmd : {robot::Twist{std::nan(""), 0.0}, robot::Twist{0.5, INFINITY},
+                                 robot::Twist{-INFINITY, 1.0}}) {
+    const Checked c = CheckCommand(OnboardCheckConfig(), Open(), MovingAt(0.5), cmd);
+    EXPECT_EQ(c.verdict, Verdict::kStopped);
+    EXPECT_EQ(c.cmd.v, 0.0);
+    EXPECT_EQ(c.cmd.w, 0.0);
+  }
+  const Checked huge = CheckCommand(OnboardCheckConfig(), Open(), MovingAt(0.5), {1e300, -1e300});
+  EXPECT_EQ(huge.cmd.v, robot::Limits{}.v_max);
+  EXPECT_EQ(huge.cmd.w, -robot::Limits{}.w_max);
+}
+
+// The scan is old: the robot has moved on since. At 1 m/s, 0.1 s after a scan with a wall
+// 0.55 m ahead, it is 10 cm closer than the scan's pose says.
+TEST(OnboardCheckTest, TheScansAgeCounts) {
+  Motion fresh = MovingAt(1.0);
+  Motion old = fresh;
+  old.since_scan_s = 0.1;
+  EXPECT_EQ(CheckCommand(OnboardCheckConfig(), WallAhead(0.55), fresh, {1.0, 0.0}).verdict,
+            Verdict::kPassed);
+  EXPECT_NE(CheckCommand(OnboardCheckConfig(), WallAhead(0.55), old, {1.0, 0.0}).verdict,
+            Verdict::kPassed);
+}
+
 // Already inside the 1 cm padding (a post grazing the outline): backing away, which keeps the
 // bare outline clear, is still allowed rather than a stop for good; closing the last
 // millimetre is not.

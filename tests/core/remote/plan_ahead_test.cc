@@ -118,10 +118,12 @@ TEST(PlanAheadTest, InvalidLookaheadsAreRefusedNamingTheField) {
   no_steps.steps = 0;
   Lookahead period;
   period.period_s = std::nan("");
-  for (const Case& c : {Case{too_many, "in_flight has"}, Case{nan_cmd, "in_flight[0] command"},
-                        Case{fast, "in_flight[0] command"}, Case{negative, "in_flight[0] duration"},
-                        Case{too_long, "in_flight lasts"}, Case{steps, "horizon steps"},
-                        Case{no_steps, "horizon steps"}, Case{period, "horizon period"}}) {
+  for (const Case& c :
+       {Case{too_many, "lookahead.in_flight has"}, Case{nan_cmd, "lookahead.in_flight[0].cmd"},
+        Case{fast, "lookahead.in_flight[0].cmd"},
+        Case{negative, "lookahead.in_flight[0].duration_s"},
+        Case{too_long, "lookahead.in_flight lasts"}, Case{steps, "lookahead.horizon_steps"},
+        Case{no_steps, "lookahead.horizon_steps"}, Case{period, "lookahead.horizon_period_s"}}) {
     absl::StatusOr<PlanAheadOutput> out = PlanAhead(planner, input, c.ahead);
     ASSERT_EQ(out.status().code(), absl::StatusCode::kInvalidArgument) << c.says;
     EXPECT_NE(out.status().message().find(c.says), std::string::npos) << out.status();
