@@ -142,6 +142,7 @@ class FullSpeedAhead final : public v1::Planner::Service {
     response->set_mode(v1::MODE_FOLLOW);
     const int steps = std::max<int>(1, static_cast<int>(request->lookahead().horizon_steps()));
     for (int k = 0; k < steps; ++k) response->add_horizon()->set_v(2.0);
+    response->mutable_predicted_pose();  // "planned ahead" (from wherever the robot is)
     return grpc::Status::OK;
   }
 };
@@ -167,6 +168,7 @@ TEST(RemoteLinkEndToEndTest, TheRobotsOwnCheckStopsAServerDrivingItIntoAnObstacl
   Drive(&loop, 6.0);
   EXPECT_FALSE(robot->result().collision) << "the robot followed a remote command into an obstacle";
   EXPECT_GT(loop.stats().onboard_slowed + loop.stats().onboard_stopped, 0);
+  EXPECT_GT(loop.stats().driving, 20) << "it drove: the check had commands to judge";
   std::printf("measured: full speed ahead for 6 s: no collision, slowed %lld, stopped %lld\n",
               static_cast<long long>(loop.stats().onboard_slowed),
               static_cast<long long>(loop.stats().onboard_stopped));
