@@ -64,11 +64,9 @@ Checked CheckCommand(const planning::SafetyConfig& config, const planning::Scan&
   if (!finite) return Checked{robot::Twist{}, Verdict::kStopped};
   cmd = motion.limits.Clamp(cmd);
   if (std::optional<Checked> safe = FirstSafe(config, scan, motion, cmd)) return *safe;
-  if (config.footprint.padding > 0.0) {
-    planning::SafetyConfig bare = config;
-    bare.footprint.padding = 0.0;
-    if (std::optional<Checked> safe = FirstSafe(bare, scan, motion, cmd)) return *safe;
-  }
+  // Nothing keeps the padded outline clear. (Falling back to the bare outline would let the
+  // robot creep along a post and graze it: in the link sweep, DWA at 200 ms collided in 35 runs
+  // that way. A stop is safe; the planner's next horizon may back off.)
   return Checked{robot::Twist{}, Verdict::kStopped};
 }
 

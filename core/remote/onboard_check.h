@@ -37,9 +37,9 @@ struct Motion {
 // acceleration limits for the period, then towards zero, in steps of config.step_s, the
 // footprint's outline tested against the scan at each step (planning::SafetyCheck::Collides,
 // as the LfH deployment's check). A command that fails is slowed (v x slow_factor down to
-// min_speed), turned in place, or stopped - whatever the server said. When nothing clears the
-// footprint's padding (the robot is already inside it, next to a post), the same is tried with
-// the bare outline, which may still move the robot away; a stop is the last resort. A command
+// min_speed), turned in place, or stopped - whatever the server said. When nothing keeps the
+// padded outline clear (also when the robot is already inside the padding, next to a post) it
+// is a stop, not a creep along the post on the bare outline. A command
 // that is not finite is a stop; the others are first clamped into the limits. The motion
 // starts where the robot is now: 'since_scan_s' at the measured velocity past the scan's pose.
 // Outline points outside the scan's field of view are unknown and pass (a 270 degree LiDAR does

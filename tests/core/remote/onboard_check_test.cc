@@ -115,18 +115,17 @@ TEST(OnboardCheckTest, TheScansAgeCounts) {
             Verdict::kPassed);
 }
 
-// Already inside the 1 cm padding (a post grazing the outline): backing away, which keeps the
-// bare outline clear, is still allowed rather than a stop for good; closing the last
-// millimetre is not.
-TEST(OnboardCheckTest, InsideThePaddingMovingAwayIsAllowed) {
+// Already inside the 1 cm padding (a post grazing the outline): nothing that keeps the padded
+// outline clear exists, so the robot stops - it does not creep along the post on its bare
+// outline - until a plan turns it away.
+TEST(OnboardCheckTest, InsideThePaddingTheRobotStops) {
   const planning::SafetyConfig config = OnboardCheckConfig();
   const double front = 0.5 * config.footprint.length;
   const planning::Scan close = WallAhead(front + 0.005);
-  const Checked back = CheckCommand(config, close, MovingAt(0.0), {-0.2, 0.0});
-  EXPECT_NE(back.verdict, Verdict::kStopped);
-  EXPECT_LT(back.cmd.v, 0.0);
-  const Checked ahead = CheckCommand(config, WallAhead(front + 0.001), MovingAt(0.0), {0.2, 0.0});
-  EXPECT_EQ(ahead.verdict, Verdict::kStopped);
+  for (const robot::Twist cmd : {robot::Twist{0.2, 0.0}, robot::Twist{0.05, 0.0}}) {
+    const Checked c = CheckCommand(config, close, MovingAt(0.0), cmd);
+    EXPECT_EQ(c.verdict, Verdict::kStopped) << cmd.v;
+  }
 }
 
 }  // namespace
