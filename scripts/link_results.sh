@@ -9,7 +9,8 @@
 # results/link/table.md, and draws results/link/link.png when the mirage CLI has `plot`.
 # About 50 minutes on 2 cores.
 # Usage: scripts/link_results.sh [output dir, default results/link]
-#   MODES="predictive" runs one link only (the table needs both: the other's runs from before)
+#   MODES="predictive" runs one link only, RUN_DELAYS="50 100" some delays only (the table needs
+#   every mode and delay: the others' runs from before, in the same output dir)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT="${1:-results/link}"
@@ -22,7 +23,7 @@ start=$(date +%s)
 PLANNERS=(models/lfh-1.0.model models/hlsd-1.0.model dwa)
 DELAYS=(0 10 25 50 100 200)
 for mode in ${MODES:-sync predictive}; do
-  for d in "${DELAYS[@]}"; do
+  for d in ${RUN_DELAYS:-${DELAYS[*]}}; do
     jitter=$(awk "BEGIN { print $d * 0.2 }")
     "$MIRAGE" eval --no-pictures -q -o "$OUT/$mode-${d}ms" -p "${PLANNERS[@]}" \
       --link-mode "$mode" --link-delay-ms "$d" --link-jitter-ms "$jitter" --link-loss 0.01 \

@@ -40,9 +40,11 @@ head -1 "$WORK/w1.csv" | grep "^t,x,y,yaw$" >/dev/null || fail "trajectory heade
 grep -q "  trajectory: $WORK/w1.csv" "$WORK/w1.txt" || fail "trajectory not named: $(cat "$WORK/w1.txt")"
 "$MIRAGE" render --trajectory "$WORK/w1.csv" --world 1 -o "$WORK/w1.png" > "$WORK/r1.txt" ||
   fail "render (exit $?)"
-# The picture's outcome is the BARN rules' verdict on the file: the bridge's, to the 10 ms.
+# The picture's outcome is the BARN rules' verdict on the file: the bridge's, to 20 ms (the
+# file holds t to 0.1 ms and x, y to 1 um, so the timer's start can fall a sub-step apart).
 T1="$(sed -n 's/.*reached the goal in \([0-9.]*\) s.*/\1/p' "$WORK/w1.txt")"
-grep -q "world_001.txt: reached the goal, $T1 s" "$WORK/r1.txt" ||
+R1="$(sed -n 's/.*world_001.txt: reached the goal, \([0-9.]*\) s.*/\1/p' "$WORK/r1.txt")"
+[ -n "$R1" ] && awk -v a="$T1" -v b="$R1" 'BEGIN { d = a - b; exit !(d <= 0.02 && d >= -0.02) }' ||
   fail "render disagrees with the bridge ($T1 s): $(cat "$WORK/r1.txt")"
 head -c 8 "$WORK/w1.png" | od -An -tx1 | grep "89 50 4e 47 0d 0a 1a 0a" >/dev/null || fail "not a PNG"
 if "$BRIDGE" --world 1 --server "127.0.0.1:$PORT" --picture "$WORK/p.png" 2> /dev/null > /dev/null; then
