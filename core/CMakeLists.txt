@@ -136,6 +136,7 @@ target_compile_options(mirage_planning PRIVATE -fno-trapping-math)
 # (robot side).
 mirage_library(remote
   SOURCES
+    remote/auto_switch.cc
     remote/command_schedule.cc
     remote/horizon_client.cc
     remote/onboard_check.cc

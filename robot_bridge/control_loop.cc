@@ -92,7 +92,11 @@ const char* CycleStateName(CycleState state) {
 
 ControlLoop::ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link,
                          AsyncPlanner* async)
-    : config_(config), robot_(robot), link_(link), navigator_(config.navigator) {
+    : config_(config),
+      robot_(robot),
+      link_(link),
+      navigator_(config.navigator),
+      auto_switch_(config.request_deadline_s()) {
   start_wall_ = SteadySeconds();
   if (config_.link_mode != LinkMode::kSync && async != nullptr) {
     pipelined_ = std::make_unique<PipelinedPlanning>(config_.HorizonConfig(), async);
@@ -228,9 +232,11 @@ bool ControlLoop::RequestPlan(v1::PlanResponse* response) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
   // kAuto's measure of the old link: an answer's round trip, a missed deadline as the deadline
   // (a lower bound), and how many were missed in a row.
-  const bool missed = absl::IsDeadlineExceeded(answer.status());
-  sync_rtt_.Add(missed ? config_.request_deadline_s() : report_.request_ms / 1e3);
-  deadline_misses_ = missed ? deadline_misses_ + 1 : 0;
+  if (absl::IsDeadlineExceeded(answer.status())) {
+    auto_switch_.OnMiss(config_.request_deadline_s());
+  } else {
+    auto_switch_.OnAnswer(report_.request_ms / 1e3);
+  }
   if (!answer.ok()) {
     ++stats_.request_errors;
     Halt(CycleState::kStopped,
@@ -256,13 +262,7 @@ void ControlLoop::Drive(const v1::PlanResponse& response, const OdometryReading&
 bool ControlLoop::Pipelined() const {
   if (!pipelined_) return false;
   if (config_.link_mode == LinkMode::kPredictive) return true;
-  // kAuto: the old link while its round trip (mean + 2 deviations, over at least 8 answers)
-  // fits the deadline and it has not missed three in a row; then the new one, for good.
-  if (!switched_) {
-    switched_ = deadline_misses_ >= 3 ||
-                (sync_rtt_.samples() >= 8 && sync_rtt_.Expected() > config_.request_deadline_s());
-  }
-  return switched_;
+  return auto_switch_.Predictive();  // kAuto (remote::AutoSwitch)
 }
 
 void ControlLoop::DrivePipelined(double t, const ScanReading& scan, const OdometryReading& odom) {

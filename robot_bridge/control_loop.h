@@ -11,8 +11,8 @@
 #include "absl/status/status.h"
 #include "core/navigation/navigator.h"
 #include "core/planning/planner.h"
+#include "core/remote/auto_switch.h"
 #include "core/remote/horizon_client.h"
-#include "core/remote/rtt_estimator.h"
 #include "core/robot/unicycle.h"
 #include "mirage/v1/planner_service.pb.h"
 #include "robot_bridge/async_planner.h"
@@ -184,9 +184,7 @@ class ControlLoop {
   double start_wall_ = 0.0;
   LatencyHistogram request_ms_;                   // answered requests' round trips
   std::unique_ptr<PipelinedPlanning> pipelined_;  // the new link (not with kSync)
-  remote::RttEstimator sync_rtt_;                 // kAuto: the old link's round trips
-  int deadline_misses_ = 0;                       // kAuto: in a row on the old link
-  mutable bool switched_ = false;                 // kAuto: on the new link for good
+  remote::AutoSwitch auto_switch_;                // kAuto: the old link's round trips
 };
 
 }  // namespace mirage::robot_bridge

@@ -306,3 +306,4 @@ mirage_test(rtt_estimator_test core/remote/rtt_estimator_test.cc DEPS mirage::re
 mirage_test(onboard_check_test core/remote/onboard_check_test.cc DEPS mirage::remote)
 mirage_test(horizon_client_test core/remote/horizon_client_test.cc DEPS mirage::remote)
 mirage_test(link_loop_test core/eval/link_loop_test.cc DEPS mirage::eval mirage::dwa)
+mirage_test(auto_switch_test core/remote/auto_switch_test.cc DEPS mirage::remote)

@@ -11,6 +11,7 @@
 #include "core/common/percentile.h"
 #include "core/common/rng.h"
 #include "core/eval/navigation_feed.h"
+#include "core/remote/auto_switch.h"
 #include "core/remote/plan_ahead.h"
 
 namespace mirage::eval {
@@ -80,7 +81,7 @@ class LinkRun {
         up_(config.link.up, common::Rng::DeriveSeed(seed, 101)),
         down_(config.link.down, common::Rng::DeriveSeed(seed, 102)),
         client_(HorizonConfig(config)),
-        rtt_(config.link.horizon.initial_rtt_s, config.link.horizon.rtt_deviations) {}
+        auto_switch_(config.link.deadline_fraction * config.episode.control_period) {}
 
   void Run() {
     while (!episode_.done()) {
@@ -115,15 +116,10 @@ class LinkRun {
   double Deadline() const {
     return config_.link.deadline_fraction * config_.episode.control_period;
   }
-  // kAuto as the bridge runs it: the old link until its round trip (mean + 2 deviations, over
-  // at least 8 answers) outgrows the deadline or three deadlines are missed in a row; then the
-  // new one, for good.
-  bool Predictive() {
-    if (config_.link.mode == LinkMode::kPredictive) return true;
-    if (config_.link.mode == LinkMode::kAuto && !switched_) {
-      switched_ = misses_ >= 3 || (rtt_.samples() >= 8 && rtt_.Expected() > Deadline());
-    }
-    return switched_;
+  // kAuto switches as the bridge does (remote::AutoSwitch).
+  bool Predictive() const {
+    return config_.link.mode == LinkMode::kPredictive ||
+           (config_.link.mode == LinkMode::kAuto && auto_switch_.Predictive());
   }
   // The round trip of a request sent at 't' (nullopt: the link lost it one way or the other).
   std::optional<double> RoundTrip(double t) {
@@ -137,7 +133,6 @@ class LinkRun {
     }
     const double rtt = *back - t;
     rtts_.push_back(rtt);
-    rtt_.Add(rtt);
     return rtt;
   }
 
@@ -149,7 +144,11 @@ class LinkRun {
     auto switch_at = [&](double s) {
       return std::min(substeps, static_cast<int>(std::ceil(s / episode_.substep_s() - 1e-9)));
     };
-    misses_ = !rtt || *rtt > Deadline() ? misses_ + 1 : 0;
+    if (rtt) {
+      auto_switch_.OnAnswer(*rtt);
+    } else {
+      auto_switch_.OnMiss(0.0);
+    }
     if (!rtt || *rtt > Deadline()) {
       if (rtt) ++record_->link.late;
       input->state.clear();
@@ -224,12 +223,10 @@ class LinkRun {
   NavigationFeed feed_;
   sim::LinkModel up_, down_;
   remote::HorizonClient client_;
-  remote::RttEstimator rtt_;  // every exchange's round trip (kAuto's switch)
+  remote::AutoSwitch auto_switch_;  // kAuto: the old link's round trips
   std::vector<Answer> answers_;
   std::vector<double> rtts_;
   robot::Twist last_;
-  bool switched_ = false;  // kAuto: on the new link
-  int misses_ = 0;         // kAuto: late or lost answers in a row on the old link
 };
 
 }  // namespace
