@@ -12,14 +12,16 @@ mirage_library(robot_bridge_core
   DEPS mirage::navigation mirage::proto_convert mirage::sim_model mirage::logging
        mirage::service_client mirage::remote mirage::robot_bridge_link)
 
-# The link to the planning servers: round-robin over replicas, retry, backoff, PlanStream sessions.
+# The link to the planning servers: round-robin over replicas, retry, backoff, PlanStream sessions,
+# the pipelined requests (async_planner) and the simulated robot's simulated network.
 mirage_library(robot_bridge_link
   SOURCES
     async_planner.cc
     planner_link.cc
     replica_set.cc
+    simulated_network.cc
     stream_session.cc
-  DEPS mirage::service_client mirage::grpc_api absl::status absl::statusor absl::strings
+  DEPS mirage::service_client mirage::grpc_api mirage::sim absl::status absl::statusor absl::strings
        absl::synchronization absl::time)
 
 # The simulated robot: the built-in 2-D simulator on a BARN world as a RobotBackend.

@@ -1,6 +1,7 @@
 #include "robot_bridge/async_planner.h"
 
 #include <algorithm>
+#include <chrono>
 #include <utility>
 
 namespace mirage::robot_bridge {
@@ -38,19 +39,33 @@ AsyncPlanner::~AsyncPlanner() {
   for (std::thread& t : threads_) t.join();
 }
 
-bool AsyncPlanner::Submit(uint64_t id, v1::PlanRequest request, Clock::time_point deadline) {
+bool AsyncPlanner::Submit(uint64_t id, v1::PlanRequest request, double now, double life_s) {
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(std::max(0.0, life_s)));
   absl::MutexLock lock(&mutex_);
   if (stop_ || idle_ - static_cast<int>(jobs_.size()) <= 0) return false;
-  jobs_.push_back(Job{id, std::move(request), deadline});
+  jobs_.push_back(Job{id, std::move(request), deadline, now});
   ++in_flight_;
   return true;
 }
 
-std::vector<AsyncPlanner::Completion> AsyncPlanner::Poll() {
-  absl::MutexLock lock(&mutex_);
-  std::vector<Completion> out;
-  out.swap(done_);
-  in_flight_ -= static_cast<int>(out.size());
+std::vector<RequestPool::Answer> AsyncPlanner::Poll(double now) {
+  std::vector<Completion> done;
+  {
+    absl::MutexLock lock(&mutex_);
+    done.swap(done_);
+    in_flight_ -= static_cast<int>(done.size());
+  }
+  const Clock::time_point wall_now = Clock::now();
+  std::vector<Answer> out;
+  out.reserve(done.size());
+  for (Completion& c : done) {
+    const double ago = std::chrono::duration<double>(wall_now - c.finished).count();
+    const double sent_at = c.answer.arrived_at;
+    c.answer.arrived_at = std::min(now, std::max(sent_at, now - ago));
+    out.push_back(std::move(c.answer));
+  }
   return out;
 }
 
@@ -80,10 +95,11 @@ void AsyncPlanner::Work(PlannerLink* link) {
       --idle_;
     }
     Completion c;
-    c.id = job.id;
-    c.response = link->Plan(job.request, job.deadline);
+    c.answer.id = job.id;
+    c.answer.arrived_at = job.sent_at;
+    c.answer.response = link->Plan(job.request, job.deadline);
     c.finished = Clock::now();
-    if (c.response.ok()) c.server = link->last_server();
+    if (c.answer.response.ok()) c.answer.server = link->last_server();
     absl::MutexLock lock(&mutex_);
     ++idle_;
     if (!stop_) done_.push_back(std::move(c));

@@ -49,12 +49,32 @@ void ApplyFlags(const BridgeAppOptions& o, BridgeSettings* s) {
   if (!o.log_level.empty()) s->log_level = o.log_level;
 }
 
-// --link-mode over the config's link.mode.
-absl::Status ApplyLinkFlag(const BridgeAppOptions& o, BridgeSettings* s) {
-  if (o.link_mode.empty()) return absl::OkStatus();
-  if (absl::Status st = ParseLinkMode(o.link_mode, &s->loop.link_mode); !st.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("--link-mode: ", st.message()));
+// --link-mode over the config's link.mode, the --link-* network flags over sim.network.
+absl::Status ApplyLinkFlags(const BridgeAppOptions& o, BridgeSettings* s) {
+  if (!o.link_mode.empty()) {
+    if (absl::Status st = ParseLinkMode(o.link_mode, &s->loop.link_mode); !st.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("--link-mode: ", st.message()));
+    }
   }
+  if (!o.network.given) return absl::OkStatus();
+  if (o.robot != "sim") {
+    return absl::InvalidArgumentError(
+        "--link-delay-ms, --link-jitter-ms, --link-jitter, --link-loss, --link-stream and "
+        "--link-retransmit-ms simulate a network for the simulated robot (--robot sim)");
+  }
+  sim::LinkConfig n;
+  n.delay_s = o.network.delay_ms / 1e3;
+  n.jitter_s = o.network.jitter_ms / 1e3;
+  if (absl::Status st = sim::ParseJitter(o.network.jitter, &n.jitter); !st.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--link-jitter: ", st.message()));
+  }
+  n.loss = o.network.loss;
+  n.in_order = o.network.stream;
+  n.retransmit_s = o.network.retransmit_ms / 1e3;
+  if (absl::Status st = n.Validate(); !st.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--link-*: ", st.message()));
+  }
+  s->sim.network = n;
   return absl::OkStatus();
 }
 
@@ -69,13 +89,7 @@ absl::StatusOr<std::unique_ptr<BridgeApp>> BridgeApp::Create(const BridgeAppOpti
   absl::StatusOr<BridgeSettings> s = LoadBridgeConfig(options.config_path);
   if (!s.ok()) return s.status();
   ApplyFlags(options, &*s);
-  if (absl::Status f = ApplyLinkFlag(options, &*s); !f.ok()) return f;
-  // The new link's horizons are on the robot's clock and its requests' deadlines on the wall
-  // clock: a simulated robot must run in real time for them to agree.
-  if (s->loop.link_mode != LinkMode::kSync && options.robot == "sim" && !s->sim.real_time) {
-    return absl::InvalidArgumentError(
-        "link mode predictive or auto with the simulated robot needs --real-time (sim.real_time)");
-  }
+  if (absl::Status f = ApplyLinkFlags(options, &*s); !f.ok()) return f;
   if (absl::Status v = s->Validate(); !v.ok()) return v;
   if (!RobotIsBuiltIn(options.robot)) {
     return absl::InvalidArgumentError(
@@ -95,6 +109,14 @@ absl::StatusOr<std::unique_ptr<BridgeApp>> BridgeApp::Create(const BridgeAppOpti
   absl::StatusOr<std::unique_ptr<PlannerLink>> link = PlannerLink::Create(app->settings_.link);
   if (!link.ok()) return link.status();
   app->link_ = *std::move(link);
+  const BridgeSettings& st = app->settings_;
+  if (options.robot == "sim" && st.sim.UsesNetwork(st.loop)) {
+    // Simulation time stands still while the server answers: the robot waits for it.
+    const double wait_s = st.loop.request_timeout_s > 0.0 ? st.loop.request_timeout_s : 10.0;
+    app->network_ = std::make_unique<SimulatedNetwork>(st.sim.network, st.sim.network, st.sim.seed,
+                                                       app->link_.get(), wait_s);
+    return app;
+  }
   // The new link: one request pool of max_in_flight links of their own (each its channels).
   if (app->settings_.loop.link_mode != LinkMode::kSync) {
     const PlannerLinkOptions link_options = app->settings_.link;
@@ -177,7 +199,8 @@ absl::Status BridgeApp::Start() {
   if (options_.robot == "ros") {
     if (absl::Status st = ConnectRos(); !st.ok()) return st;
   }
-  loop_ = std::make_unique<ControlLoop>(settings_.loop, robot_, link_.get(), async_.get());
+  loop_ = std::make_unique<ControlLoop>(settings_.loop, robot_, link_.get(), async_.get(),
+                                        network_.get());
   logging::Debug("planner link", {{"mode", LinkModeName(settings_.loop.link_mode)},
                                   {"horizon_steps", settings_.loop.horizon.horizon_steps},
                                   {"max_in_flight", settings_.loop.horizon.max_in_flight}});
@@ -190,7 +213,9 @@ absl::Status BridgeApp::Run() {
                   {{"world", world_path_},
                    {"policy", settings_.loop.policy},
                    {"sim", proto_convert::DescribeSimModel(settings_.sim.model)},
-                   {"real_time", settings_.sim.real_time}});
+                   {"real_time", settings_.sim.real_time},
+                   {"network", network_ != nullptr ? DescribeNetwork(settings_.sim.network)
+                                                   : std::string("none")}});
   } else {
     logging::Info("driving the ROS robot", {{"policy", settings_.loop.policy}});
   }
@@ -220,6 +245,13 @@ absl::Status BridgeApp::ReportSim() {
               proto_convert::DescribeSimModel(settings_.sim.model).c_str());
   std::printf("  requests: p50 %.2f ms, p99 %.2f ms round trip\n", loop_->RequestMsPercentile(50),
               loop_->RequestMsPercentile(99));
+  if (network_ != nullptr) {
+    const NetworkStats& n = network_->stats();
+    std::printf("  simulated network (%s link): %s; %lld requests, %lld lost, %lld late\n",
+                LinkModeName(settings_.loop.link_mode),
+                DescribeNetwork(settings_.sim.network).c_str(), static_cast<long long>(n.requests),
+                static_cast<long long>(n.lost), static_cast<long long>(n.late));
+  }
   if (!options_.trajectory_out.empty()) {
     if (absl::Status st = sim::WriteTrajectoryCsv(options_.trajectory_out, r.trajectory);
         !st.ok()) {

@@ -9,11 +9,13 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "proto/convert/sim_model.h"
+#include "robot_bridge/async_planner.h"
 #include "robot_bridge/bridge_config.h"
 #include "robot_bridge/control_loop.h"
 #include "robot_bridge/planner_link.h"
 #include "robot_bridge/robot_backend.h"
 #include "robot_bridge/sim_robot.h"
+#include "robot_bridge/simulated_network.h"
 
 namespace mirage::robot_bridge {
 
@@ -31,6 +33,18 @@ struct BridgeAppOptions {
   std::string trajectory_out;  // simulator: the run's trajectory CSV (t,x,y,yaw)
   std::string log_level;
   std::string link_mode;  // --link-mode: sync, predictive or auto; empty: the config's
+  // --link-delay-ms, --link-jitter-ms, --link-jitter, --link-loss, --link-stream and
+  // --link-retransmit-ms: the simulated network, replacing the config's sim.network as a whole
+  // when any of them is given ('given').
+  struct Network {
+    bool given = false;
+    double delay_ms = 0.0;
+    double jitter_ms = 0.0;
+    std::string jitter = "normal";
+    double loss = 0.0;
+    bool stream = false;
+    double retransmit_ms = 200.0;
+  } network;
 };
 
 // The bridge process: a robot (the simulated one or ROS 1 topics), the link to the planning
@@ -76,12 +90,13 @@ class BridgeApp {
   BridgeSettings settings_;
   BridgeAppOptions options_;
   std::unique_ptr<PlannerLink> link_;
-  std::unique_ptr<AsyncPlanner> async_;      // the new link's requests (not with sync)
-  std::unique_ptr<SimRobot> sim_robot_;      // --robot sim
-  std::unique_ptr<RobotBackend> ros_robot_;  // --robot ros
-  RobotBackend* robot_ = nullptr;            // the one of the two in use
-  std::string world_path_;                   // simulator: the resolved world file
-  std::unique_ptr<ControlLoop> loop_;        // built by Start
+  std::unique_ptr<AsyncPlanner> async_;        // the new link's requests (not with sync)
+  std::unique_ptr<SimulatedNetwork> network_;  // the simulated robot's, in simulation time
+  std::unique_ptr<SimRobot> sim_robot_;        // --robot sim
+  std::unique_ptr<RobotBackend> ros_robot_;    // --robot ros
+  RobotBackend* robot_ = nullptr;              // the one of the two in use
+  std::string world_path_;                     // simulator: the resolved world file
+  std::unique_ptr<ControlLoop> loop_;          // built by Start
   std::atomic<bool> stop_{false};
   int exit_code_ = 0;
 };

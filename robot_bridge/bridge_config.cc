@@ -22,6 +22,14 @@ BridgeSettings::BridgeSettings() { link.servers = {"127.0.0.1:50051"}; }
 absl::Status BridgeSettings::Validate() const {
   if (absl::Status s = loop.Validate(); !s.ok()) return s;
   if (link.servers.empty()) return absl::InvalidArgumentError("servers.address is empty");
+  if (absl::Status s = sim.network.Validate(); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("sim.network: ", s.message()));
+  }
+  if (sim.real_time && !sim.network.Ideal()) {
+    return absl::InvalidArgumentError(
+        "sim.network runs in simulation time: it needs sim.real_time false (in real time, put "
+        "a real network between the bridge and the servers)");
+  }
   for (const std::string& a : link.servers) {
     if (a.rfind(':') == std::string::npos || a.rfind(':') == 0 || a.back() == ':') {
       return absl::InvalidArgumentError(absl::StrCat("servers.address '", a, "' is not host:port"));
@@ -105,6 +113,17 @@ absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(m.sim(), model, c.sim.model.sim);
   MIRAGE_APPLY(m.sim(), outline, c.sim.model.outline);
   MIRAGE_APPLY(m.sim(), physics_config, c.sim.model.physics_config);
+  const pb::SimNetworkConfig& n = m.sim().network();
+  MIRAGE_APPLY(n, delay_s, c.sim.network.delay_s);
+  MIRAGE_APPLY(n, jitter_s, c.sim.network.jitter_s);
+  if (n.has_jitter()) {
+    if (absl::Status st = sim::ParseJitter(n.jitter(), &c.sim.network.jitter); !st.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(name, ": sim.network.jitter: ", st.message()));
+    }
+  }
+  MIRAGE_APPLY(n, loss, c.sim.network.loss);
+  MIRAGE_APPLY(n, stream, c.sim.network.in_order);
+  MIRAGE_APPLY(n, retransmit_s, c.sim.network.retransmit_s);
 
   const pb::RosRobotConfig& r = m.ros();
   MIRAGE_APPLY(r, scan_topic, c.ros.scan_topic);

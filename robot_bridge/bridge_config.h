@@ -6,6 +6,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "core/geometry/pose.h"
+#include "core/sim/link_model.h"
 #include "proto/convert/sim_model.h"
 #include "robot_bridge/control_loop.h"
 #include "robot_bridge/planner_link.h"
@@ -24,6 +25,14 @@ struct BridgeSettings {
     bool real_time = false;
     uint64_t seed = 1;
     proto_convert::SimModelOptions model;  // robot model, outline, physics config
+    // A simulated network to the servers (one way; the same back), in simulation time: the
+    // robot's commands come across it (docs/remote_planning.md). Ideal: none, unless the link
+    // mode is predictive or auto, whose horizons need one in simulation time.
+    sim::LinkConfig network;
+    // Whether the bridge's requests cross the simulated network (not in real time).
+    bool UsesNetwork(const ControlLoopConfig& loop) const {
+      return !real_time && (!network.Ideal() || loop.link_mode != LinkMode::kSync);
+    }
   } sim;
 
   struct Ros {

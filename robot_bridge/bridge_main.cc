@@ -48,6 +48,30 @@ void AddFlags(CLI::App* app, robot_bridge::BridgeAppOptions* o) {
                   "sync (each answer within the deadline, else a stop), predictive (pipelined "
                   "requests, command horizons, the robot's own check) or auto (default: the "
                   "config's link.mode, sync)");
+  robot_bridge::BridgeAppOptions::Network* n = &o->network;
+  app->add_option("--link-delay-ms", n->delay_ms,
+                  "Simulator: a simulated network to the servers in simulation time (sim.network;\n"
+                  "any of these --link-* flags replaces it): one-way mean delay, ms")
+      ->capture_default_str();
+  app->add_option("--link-jitter-ms", n->jitter_ms, "One-way delay spread, ms")
+      ->capture_default_str();
+  app->add_option("--link-jitter", n->jitter, "Delay distribution: normal, uniform, exponential")
+      ->capture_default_str();
+  app->add_option("--link-loss", n->loss, "Probability a message is lost, each way")
+      ->capture_default_str();
+  app->add_flag("--link-stream", n->stream,
+                "In-order delivery; a loss is a retransmission after --link-retransmit-ms (TCP)");
+  app->add_option("--link-retransmit-ms", n->retransmit_ms, "Retransmission timeout, ms")
+      ->capture_default_str();
+}
+
+// Whether any of the simulated network's flags was given.
+bool NetworkGiven(const CLI::App& app) {
+  for (const char* flag : {"--link-delay-ms", "--link-jitter-ms", "--link-jitter", "--link-loss",
+                           "--link-stream", "--link-retransmit-ms"}) {
+    if (app.count(flag) > 0) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -64,6 +88,7 @@ int main(int argc, char** argv) {
   AddFlags(&app, &options);
   app.set_version_flag("--version", std::string("mirage-bridge ") + mirage::kMirageVersion);
   CLI11_PARSE(app, argc, argv);
+  options.network.given = NetworkGiven(app);
 
   // SIGINT/SIGTERM stop the loop (the robot gets a zero command); a thread of ours takes them.
   // Blocked from here on, so one that comes while the bridge starts waits for that thread.

@@ -91,15 +91,31 @@ const char* CycleStateName(CycleState state) {
 }
 
 ControlLoop::ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link,
-                         AsyncPlanner* async)
+                         RequestPool* pool, SimulatedNetwork* network)
     : config_(config),
       robot_(robot),
       link_(link),
       navigator_(config.navigator),
-      auto_switch_(config.request_deadline_s()) {
+      network_(network),
+      auto_switch_(network != nullptr ? config.period() * config.deadline_fraction
+                                      : config.request_deadline_s()) {
   start_wall_ = SteadySeconds();
-  if (config_.link_mode != LinkMode::kSync && async != nullptr) {
-    pipelined_ = std::make_unique<PipelinedPlanning>(config_.HorizonConfig(), async);
+  if (pool == nullptr) pool = network;
+  if (config_.link_mode != LinkMode::kSync && pool != nullptr) {
+    pipelined_ = std::make_unique<PipelinedPlanning>(config_.HorizonConfig(), pool);
+  }
+}
+
+double ControlLoop::SyncDeadline() const {
+  return network_ != nullptr ? config_.period() * config_.deadline_fraction
+                             : config_.request_deadline_s();
+}
+
+void ControlLoop::Send(const robot::Twist& cmd) {
+  if (apply_at_ > report_.t) {
+    robot_->SendCommandAt(cmd, apply_at_);
+  } else {
+    robot_->SendCommand(cmd);
   }
 }
 
@@ -107,7 +123,7 @@ void ControlLoop::Halt(CycleState state, const std::string& reason) {
   report_.state = state;
   report_.reason = reason;
   report_.command = robot::Twist{0.0, 0.0};
-  robot_->SendCommand(report_.command);
+  Send(report_.command);
   if (state == CycleState::kStopped) {
     ++stats_.stopped;
     if (!stopped_) {
@@ -176,6 +192,7 @@ double ControlLoop::BeginCycle() {
   report_.cycle = stats_.cycles++;
   report_.t = t;
   report_.wall_s = SteadySeconds() - start_wall_;
+  apply_at_ = -1.0;
   return t;
 }
 
@@ -224,6 +241,7 @@ bool ControlLoop::StopAtGoal(const navigation::NavigationStatus& nav) {
 }
 
 bool ControlLoop::RequestPlan(v1::PlanResponse* response) {
+  if (network_ != nullptr) return RequestPlanSimulated(response);
   const auto sent = std::chrono::steady_clock::now();
   const auto deadline =
       sent + std::chrono::microseconds(static_cast<int64_t>(config_.request_deadline_s() * 1e6));
@@ -245,6 +263,30 @@ bool ControlLoop::RequestPlan(v1::PlanResponse* response) {
     return false;
   }
   *response = *std::move(answer);
+  return true;
+}
+
+bool ControlLoop::RequestPlanSimulated(v1::PlanResponse* response) {
+  const double t = report_.t, deadline = SyncDeadline();
+  SimulatedNetwork::Exchange x = network_->Call(request_, t, deadline);
+  const bool in_time = x.arrives_at && *x.arrives_at - t <= deadline;
+  // What the robot learns: the round trip of an answer in time, or that the deadline passed
+  // (the command before holds until then).
+  apply_at_ = in_time ? *x.arrives_at : t + deadline;
+  report_.request_ms = 1e3 * (apply_at_ - t);
+  if (in_time) {
+    auto_switch_.OnAnswer(apply_at_ - t);
+  } else {
+    auto_switch_.OnMiss(deadline);
+  }
+  if (!x.response.ok()) {
+    ++stats_.request_errors;
+    Halt(CycleState::kStopped,
+         absl::StrCat("server: ", absl::StatusCodeToString(x.response.status().code()), " (",
+                      x.response.status().message(), ")"));
+    return false;
+  }
+  *response = *std::move(x.response);
   return true;
 }
 
@@ -297,7 +339,7 @@ void ControlLoop::DriveCommand(robot::Twist cmd, v1::Mode mode, const std::strin
   report_.state = CycleState::kDriving;
   report_.mode = mode;
   report_.server = server;
-  robot_->SendCommand(report_.command);
+  Send(report_.command);
   ++stats_.driving;
   if (stopped_ || last_reason_ != "driving") {
     logging::Info(stopped_ ? "resumed" : "driving",

@@ -15,11 +15,12 @@
 #include "core/remote/horizon_client.h"
 #include "core/robot/unicycle.h"
 #include "mirage/v1/planner_service.pb.h"
-#include "robot_bridge/async_planner.h"
 #include "robot_bridge/latency_histogram.h"
 #include "robot_bridge/pipelined_planning.h"
 #include "robot_bridge/planner_link.h"
+#include "robot_bridge/request_pool.h"
 #include "robot_bridge/robot_backend.h"
+#include "robot_bridge/simulated_network.h"
 
 namespace mirage::robot_bridge {
 
@@ -119,10 +120,13 @@ class ControlLoop {
  public:
   using Observer = std::function<void(const CycleReport&)>;
 
-  // 'robot', 'link' and 'async' must outlive the loop. 'config' must be valid. 'async' carries
-  // the new link's requests: needed unless config.link_mode is kSync.
+  // 'robot', 'link', 'pool' and 'network' must outlive the loop. 'config' must be valid.
+  // 'pool' carries the new link's requests: needed unless config.link_mode is kSync or there is
+  // a 'network'. 'network': a simulated network in front of a simulated robot, which both links
+  // then cross (the old one's deadline is then deadline_fraction x period on the robot's clock,
+  // and request_timeout_s is how long the robot waits for the server).
   ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, PlannerLink* link,
-              AsyncPlanner* async = nullptr);
+              RequestPool* pool = nullptr, SimulatedNetwork* network = nullptr);
 
   // One cycle at the robot's current time; its report.
   const CycleReport& RunCycle();
@@ -153,6 +157,12 @@ class ControlLoop {
   bool StopAtGoal(const navigation::NavigationStatus& nav);
   // request_ to a server within the deadline; false (a stop) on any error.
   bool RequestPlan(v1::PlanResponse* response);
+  // The same across the simulated network: the answer (or the stop) takes effect when it is back.
+  bool RequestPlanSimulated(v1::PlanResponse* response);
+  // The old link's deadline, seconds.
+  double SyncDeadline() const;
+  // 'cmd' to the motors, at apply_at_ when this cycle's answer is still on its way.
+  void Send(const robot::Twist& cmd);
   // The answer's command within the bridge's limits to the motors (a stop when not finite).
   void Drive(const v1::PlanResponse& response, const OdometryReading& odom);
   // 'cmd' (from 'server', in 'mode') within the bridge's limits to the motors.
@@ -184,7 +194,9 @@ class ControlLoop {
   double start_wall_ = 0.0;
   LatencyHistogram request_ms_;                   // answered requests' round trips
   std::unique_ptr<PipelinedPlanning> pipelined_;  // the new link (not with kSync)
-  remote::AutoSwitch auto_switch_;                // kAuto: the old link's round trips
+  SimulatedNetwork* network_;                     // or nullptr
+  double apply_at_ = -1.0;  // this cycle's command reaches the motors then (simulated network)
+  remote::AutoSwitch auto_switch_;  // kAuto: the old link's round trips
 };
 
 }  // namespace mirage::robot_bridge

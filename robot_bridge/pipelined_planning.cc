@@ -1,7 +1,6 @@
 #include "robot_bridge/pipelined_planning.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -11,9 +10,8 @@
 
 namespace mirage::robot_bridge {
 
-PipelinedPlanning::PipelinedPlanning(const remote::HorizonClientConfig& config,
-                                     AsyncPlanner* planner)
-    : client_(config), planner_(planner) {}
+PipelinedPlanning::PipelinedPlanning(const remote::HorizonClientConfig& config, RequestPool* pool)
+    : client_(config), pool_(pool) {}
 
 PipelinedCycle PipelinedPlanning::Cycle(double raw_t, const planning::Scan& scan, double scan_age_s,
                                         const robot::Twist& measured, v1::PlanRequest* request) {
@@ -22,7 +20,9 @@ PipelinedCycle PipelinedPlanning::Cycle(double raw_t, const planning::Scan& scan
     started_ = true;
   }
   const double period = client_.config().period_s;
-  const double t = origin_ + std::round((raw_t - origin_) / period) * period;
+  // A clock that is a sum of steps (a simulator's) is on the grid to rounding: kept as it is.
+  const double grid = origin_ + std::round((raw_t - origin_) / period) * period;
+  const double t = std::abs(raw_t - grid) < 1e-6 ? raw_t : grid;
   const double age = std::max(0.0, scan_age_s + (raw_t - t));
   PipelinedCycle out;
   Collect(t, &out);
@@ -42,7 +42,7 @@ PipelinedCycle PipelinedPlanning::Cycle(double raw_t, const planning::Scan& scan
 }
 
 void PipelinedPlanning::Collect(double t, PipelinedCycle* out) {
-  for (AsyncPlanner::Completion& c : planner_->Poll()) {
+  for (RequestPool::Answer& c : pool_->Poll(t)) {
     if (!c.response.ok()) {
       ++out->errors;
       client_.OnFailure(c.id);
@@ -59,7 +59,8 @@ void PipelinedPlanning::Collect(double t, PipelinedCycle* out) {
       continue;
     }
     const int64_t malformed = client_.malformed();
-    if (client_.OnAnswer(c.id, t, proto_convert::FromHorizon(r), r.planner_state())) {
+    if (client_.OnAnswer(c.id, std::min(t, c.arrived_at), proto_convert::FromHorizon(r),
+                         r.planner_state())) {
       mode_ = r.mode();
       server_ = c.server;
       last_error_.clear();
@@ -78,9 +79,7 @@ void PipelinedPlanning::Send(double t, double scan_age_s, v1::PlanRequest* reque
   // Useless once its horizon would have ended; the server drops it past that.
   const double life_s =
       pending.apply_at - t + client_.config().period_s * client_.config().horizon_steps;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::microseconds(static_cast<int64_t>(life_s * 1e6));
-  if (!planner_->Submit(pending.id, *request, deadline)) client_.OnFailure(pending.id);
+  if (!pool_->Submit(pending.id, *request, t, life_s)) client_.OnFailure(pending.id);
 }
 
 void PipelinedPlanning::Reset() {

@@ -7,7 +7,7 @@
 #include "core/planning/planner.h"
 #include "core/remote/horizon_client.h"
 #include "mirage/v1/planner_service.pb.h"
-#include "robot_bridge/async_planner.h"
+#include "robot_bridge/request_pool.h"
 
 namespace mirage::robot_bridge {
 
@@ -25,13 +25,14 @@ struct PipelinedCycle {
 };
 
 // The bridge's side of the new link (docs/remote_planning.md): remote::HorizonClient on robot
-// time, its requests through an AsyncPlanner. Each cycle collects the answers that arrived, plays
-// the newest horizon's step for now through the onboard check, and sends the next request when a
-// slot is free - never waiting for the network. Not thread-safe: one control loop uses it.
+// time, its requests through a RequestPool (the real network, or a simulated one). Each cycle
+// collects the answers that arrived, plays the newest horizon's step for now through the onboard
+// check, and sends the next request when a slot is free - never waiting for the network. Not
+// thread-safe: one control loop uses it.
 class PipelinedPlanning {
  public:
-  // 'planner' must outlive this; 'config' must be valid (its period the control period).
-  PipelinedPlanning(const remote::HorizonClientConfig& config, AsyncPlanner* planner);
+  // 'pool' must outlive this; 'config' must be valid (its period the control period).
+  PipelinedPlanning(const remote::HorizonClientConfig& config, RequestPool* pool);
 
   // One cycle at robot time 't' (seconds, the robot's clock) with the newest valid 'scan' and
   // its age (how long before 't' it was taken) and the measured velocity (for the prediction
@@ -50,7 +51,7 @@ class PipelinedPlanning {
   void Send(double t, double scan_age_s, v1::PlanRequest* request);
 
   remote::HorizonClient client_;
-  AsyncPlanner* planner_;
+  RequestPool* pool_;
   v1::Mode mode_ = v1::MODE_UNSPECIFIED;  // of the newest accepted answer
   std::string server_;
   std::string last_error_;

@@ -56,6 +56,13 @@ class RobotBackend {
 
   // The velocity command to hold until the next one (robot base frame).
   virtual void SendCommand(const robot::Twist& cmd) = 0;
+  // The same command, reaching the motors at robot time 'at' (>= Now()), the one before held
+  // until then: a simulated network's answer in front of a simulated robot. A real robot's
+  // command takes effect as it is sent, so by default this is SendCommand.
+  virtual void SendCommandAt(const robot::Twist& cmd, double at) {
+    static_cast<void>(at);
+    SendCommand(cmd);
+  }
   // The goal of 'sequence' was reached (ROS: published on the goal-reached topic).
   virtual void ReportGoalReached(uint64_t sequence) = 0;
 

@@ -60,7 +60,13 @@ void SimRobot::Publish() {
 }
 
 void SimRobot::StepOnce() {
-  episode_.Step(command_);
+  if (pending_.has_value() && pending_->at < episode_.t() + period()) {
+    episode_.Step(command_, episode_.SubstepAt(pending_->at - episode_.t()), pending_->cmd);
+    command_ = pending_->cmd;
+    pending_.reset();
+  } else {
+    episode_.Step(command_);
+  }
   Publish();
 }
 
@@ -131,9 +137,23 @@ std::optional<OdometryReading> SimRobot::LatestOdometry() {
 
 std::optional<GoalReading> SimRobot::LatestGoal() { return GoalReading{1, episode_.world().goal}; }
 
+namespace {
+robot::Twist Finite(const robot::Twist& cmd) {
+  return {std::isfinite(cmd.v) ? cmd.v : 0.0, std::isfinite(cmd.w) ? cmd.w : 0.0};
+}
+}  // namespace
+
 void SimRobot::SendCommand(const robot::Twist& cmd) {
-  command_.v = std::isfinite(cmd.v) ? cmd.v : 0.0;
-  command_.w = std::isfinite(cmd.w) ? cmd.w : 0.0;
+  command_ = Finite(cmd);
+  pending_.reset();
+}
+
+void SimRobot::SendCommandAt(const robot::Twist& cmd, double at) {
+  if (!(at > episode_.t())) {  // now (or in the past, or not a time): at once
+    SendCommand(cmd);
+    return;
+  }
+  pending_ = Pending{Finite(cmd), at};
 }
 
 void SimRobot::ReportGoalReached(uint64_t sequence) { goal_reached_sequence_ = sequence; }

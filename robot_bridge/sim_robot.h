@@ -69,6 +69,9 @@ class SimRobot : public RobotBackend {
 
   // Held until the next one; a non-finite component is taken as 0 (the robot's limits apply).
   void SendCommand(const robot::Twist& cmd) override;
+  // From the sub-step boundary at or after 'at' (sim::Episode::SubstepAt) on, the last command
+  // before it; replaced by a later SendCommand or SendCommandAt.
+  void SendCommandAt(const robot::Twist& cmd, double at) override;
   void ReportGoalReached(uint64_t sequence) override;
   bool Finished() const override { return episode_.done(); }
 
@@ -99,6 +102,11 @@ class SimRobot : public RobotBackend {
   SimRobotOptions options_;
   sim::Episode episode_;
   robot::Twist command_;
+  struct Pending {
+    robot::Twist cmd;
+    double at = 0.0;
+  };
+  std::optional<Pending> pending_;  // SendCommandAt's, until its time comes
   std::optional<ScanReading> scan_;
   std::optional<OdometryReading> odom_;
   uint64_t goal_reached_sequence_ = 0;

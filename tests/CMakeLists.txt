@@ -232,6 +232,13 @@ mirage_test(remote_link_end_to_end_test robot_bridge/remote_link_end_to_end_test
 target_compile_definitions(remote_link_end_to_end_test
                            PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
 add_dependencies(remote_link_end_to_end_test mirage-server)
+# The bridge through a real server across a simulated network = the evaluation over that link.
+mirage_test(simulated_network_end_to_end_test robot_bridge/simulated_network_end_to_end_test.cc
+            DEPS mirage::robot_bridge_core mirage::robot_bridge_link mirage::robot_bridge_sim
+                 mirage::eval mirage::planning mirage::proto_convert)
+target_compile_definitions(simulated_network_end_to_end_test
+                           PRIVATE MIRAGE_SERVER_BINARY="$<TARGET_FILE:mirage-server>")
+add_dependencies(simulated_network_end_to_end_test mirage-server)
 mirage_test(sim_robot_test robot_bridge/sim_robot_test.cc DEPS mirage::robot_bridge_sim mirage::dwa)
 
 # The robot bridge, ROS (built when robot_bridge/ros is: MIRAGE_WITH_ROS): the message conversions,

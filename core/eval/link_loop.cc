@@ -78,8 +78,7 @@ class LinkRun {
         record_(record),
         episode_(world, EpisodeConfig(config, seed)),
         feed_(world, config, config.episode.lidar, record),
-        up_(config.link.up, common::Rng::DeriveSeed(seed, 101)),
-        down_(config.link.down, common::Rng::DeriveSeed(seed, 102)),
+        link_(config.link.up, config.link.down, seed),
         client_(HorizonConfig(config)),
         auto_switch_(config.link.deadline_fraction * config.episode.control_period) {}
 
@@ -124,9 +123,7 @@ class LinkRun {
   // The round trip of a request sent at 't' (nullopt: the link lost it one way or the other).
   std::optional<double> RoundTrip(double t) {
     ++record_->link.requests;
-    const std::optional<double> at_server = up_.Send(t);
-    std::optional<double> back;
-    if (at_server) back = down_.Send(*at_server);
+    const std::optional<double> back = link_.Exchange(t);
     if (!back) {
       ++record_->link.lost;
       return std::nullopt;
@@ -138,16 +135,14 @@ class LinkRun {
 
   // The old link: the answer must come within the deadline; until it does the robot goes on
   // with the last command, a late or lost one is a stop (and the next request starts afresh).
+  // kAuto learns what the bridge can: an answer's round trip, or that the deadline passed.
   void SyncCycle(double t, planning::PlanInput* input) {
     const std::optional<double> rtt = RoundTrip(t);
-    const int substeps = episode_.substeps();
-    auto switch_at = [&](double s) {
-      return std::min(substeps, static_cast<int>(std::ceil(s / episode_.substep_s() - 1e-9)));
-    };
-    if (rtt) {
+    auto switch_at = [&](double s) { return episode_.SubstepAt(s); };
+    if (rtt && *rtt <= Deadline()) {
       auto_switch_.OnAnswer(*rtt);
     } else {
-      auto_switch_.OnMiss(0.0);
+      auto_switch_.OnMiss(Deadline());
     }
     if (!rtt || *rtt > Deadline()) {
       if (rtt) ++record_->link.late;
@@ -221,7 +216,7 @@ class LinkRun {
   RunRecord* record_;
   sim::Episode episode_;
   NavigationFeed feed_;
-  sim::LinkModel up_, down_;
+  sim::DuplexLink link_;
   remote::HorizonClient client_;
   remote::AutoSwitch auto_switch_;  // kAuto: the old link's round trips
   std::vector<Answer> answers_;

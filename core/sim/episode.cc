@@ -1,5 +1,6 @@
 #include "core/sim/episode.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -59,6 +60,11 @@ void Episode::Finish(bool success, bool collision, bool timeout) {
 }
 
 void Episode::Step(const robot::Twist& command) { Step(command, 0, command); }
+
+int Episode::SubstepAt(double s) const {
+  if (!(s > 0.0)) return 0;
+  return std::min(config_.substeps, static_cast<int>(std::ceil(s / dt_ - 1e-9)));
+}
 
 void Episode::Step(const robot::Twist& before, int switch_substep, const robot::Twist& command) {
   if (done_) return;

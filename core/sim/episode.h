@@ -96,6 +96,9 @@ class Episode {
   // The same, but the robot goes on with 'before' for the first 'switch_substep' sub-steps
   // (a command that arrives during the period: a planner across a link).
   void Step(const robot::Twist& before, int switch_substep, const robot::Twist& command);
+  // The first sub-step of a command that arrives 's' seconds into the period (the next
+  // sub-step boundary at or after it; substeps() when it arrives after the period).
+  int SubstepAt(double s) const;
   // Sub-steps per control period and their length, seconds.
   int substeps() const { return config_.substeps; }
   double substep_s() const { return dt_; }

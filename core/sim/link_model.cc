@@ -90,4 +90,14 @@ std::optional<double> LinkModel::Send(double sent_at) {
   return arrival;
 }
 
+DuplexLink::DuplexLink(const LinkConfig& up, const LinkConfig& down, uint64_t seed)
+    : up_(up, common::Rng::DeriveSeed(seed, 101)),
+      down_(down, common::Rng::DeriveSeed(seed, 102)) {}
+
+std::optional<double> DuplexLink::Exchange(double sent_at) {
+  const std::optional<double> at_planner = up_.Send(sent_at);
+  if (!at_planner) return std::nullopt;
+  return down_.Send(*at_planner);
+}
+
 }  // namespace mirage::sim

@@ -55,6 +55,23 @@ class LinkModel {
   double last_arrival_ = 0.0;  // stream links: nothing arrives before this
 };
 
+// Both directions of a link between the robot and its planner, each seeded from one seed (the
+// episode's): the same seed and sends give the same round trips in `mirage eval` and in the
+// bridge's simulated network.
+class DuplexLink {
+ public:
+  DuplexLink(const LinkConfig& up, const LinkConfig& down, uint64_t seed);
+  // When the answer to a request sent at 'sent_at' is back at the robot (the planner answering
+  // at once on arrival), or nullopt when the request or its answer is lost. Sends must come in
+  // time order.
+  std::optional<double> Exchange(double sent_at);
+  const LinkConfig& up() const { return up_.config(); }
+  const LinkConfig& down() const { return down_.config(); }
+
+ private:
+  LinkModel up_, down_;
+};
+
 }  // namespace mirage::sim
 
 #endif  // MIRAGE_CORE_SIM_LINK_MODEL_H_

@@ -42,13 +42,22 @@ class AsyncPlannerTest : public ::testing::Test {
     return *std::move(pool);
   }
 
-  // Polls until 'count' completions have come (or 10 s).
-  static std::vector<AsyncPlanner::Completion> Collect(AsyncPlanner* pool, size_t count) {
-    std::vector<AsyncPlanner::Completion> all;
+  // The robot's clock in these tests: steady seconds.
+  static double Now() {
+    return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  }
+
+  // Polls until 'count' answers have come (or 10 s).
+  static std::vector<RequestPool::Answer> Collect(AsyncPlanner* pool, size_t count) {
+    std::vector<RequestPool::Answer> all;
     const Clock::time_point end = Clock::now() + std::chrono::seconds(10);
     while (all.size() < count && Clock::now() < end) {
-      for (AsyncPlanner::Completion& c : pool->Poll()) all.push_back(std::move(c));
-      std::this_thread::sleep_for(milliseconds(2));
+      const double now = Now();
+      for (RequestPool::Answer& a : pool->Poll(now)) {
+        EXPECT_LE(a.arrived_at, now);
+        all.push_back(std::move(a));
+      }
+      std::this_thread::sleep_for(milliseconds(20));
     }
     return all;
   }
@@ -64,29 +73,29 @@ TEST_F(AsyncPlannerTest, RequestsOverlapOnASlowLinkAndComeBackById) {
   std::unique_ptr<AsyncPlanner> pool = Pool("127.0.0.1:" + std::to_string(slow.port()), 4);
   ASSERT_NE(pool, nullptr);
   const Clock::time_point start = Clock::now();
+  const double sent = Now();
   for (uint64_t id = 1; id <= 4; ++id) {
-    ASSERT_TRUE(
-        pool->Submit(id, testing::OpenPlanRequest("hlsd-1.0"), start + std::chrono::seconds(5)));
+    ASSERT_TRUE(pool->Submit(id, testing::OpenPlanRequest("hlsd-1.0"), sent, 5.0));
   }
   EXPECT_EQ(pool->in_flight(), 4);
-  EXPECT_FALSE(
-      pool->Submit(5, testing::OpenPlanRequest("hlsd-1.0"), start + std::chrono::seconds(5)))
+  EXPECT_FALSE(pool->Submit(5, testing::OpenPlanRequest("hlsd-1.0"), sent, 5.0))
       << "every worker is busy";
-  const std::vector<AsyncPlanner::Completion> done = Collect(pool.get(), 4);
+  const std::vector<RequestPool::Answer> done = Collect(pool.get(), 4);
   const double took = std::chrono::duration<double>(Clock::now() - start).count();
   ASSERT_EQ(done.size(), 4u);
   std::set<uint64_t> ids;
-  for (const AsyncPlanner::Completion& c : done) {
-    EXPECT_TRUE(c.response.ok()) << c.response.status();
-    EXPECT_FALSE(c.server.empty());
-    EXPECT_GE(std::chrono::duration<double>(c.finished - start).count(), 0.19);
-    ids.insert(c.id);
+  for (const RequestPool::Answer& a : done) {
+    EXPECT_TRUE(a.response.ok()) << a.response.status();
+    EXPECT_FALSE(a.server.empty());
+    // When it came, on the robot's clock - not when the 20 ms poll noticed it.
+    EXPECT_GE(a.arrived_at - sent, 0.19);
+    EXPECT_LT(a.arrived_at - sent, 0.19 + 0.1);
+    ids.insert(a.id);
   }
   EXPECT_EQ(ids, (std::set<uint64_t>{1, 2, 3, 4}));
   EXPECT_LT(took, 0.2 * 4) << "the requests were answered one after another";
   EXPECT_EQ(pool->in_flight(), 0);
-  EXPECT_TRUE(pool->Submit(6, testing::OpenPlanRequest("hlsd-1.0"),
-                           Clock::now() + std::chrono::seconds(5)));
+  EXPECT_TRUE(pool->Submit(6, testing::OpenPlanRequest("hlsd-1.0"), Now(), 5.0));
   EXPECT_EQ(Collect(pool.get(), 1).size(), 1u);
 }
 
@@ -95,13 +104,11 @@ TEST_F(AsyncPlannerTest, ErrorsAndDeadlinesAreCompletionsToo) {
   ASSERT_TRUE(slow.Start());
   std::unique_ptr<AsyncPlanner> pool = Pool("127.0.0.1:" + std::to_string(slow.port()), 2);
   ASSERT_NE(pool, nullptr);
-  ASSERT_TRUE(pool->Submit(1, testing::OpenPlanRequest("no-such-policy"),
-                           Clock::now() + std::chrono::seconds(5)));
-  ASSERT_TRUE(
-      pool->Submit(2, testing::OpenPlanRequest("hlsd-1.0"), Clock::now() + milliseconds(50)));
-  std::vector<AsyncPlanner::Completion> done = Collect(pool.get(), 2);
+  ASSERT_TRUE(pool->Submit(1, testing::OpenPlanRequest("no-such-policy"), Now(), 5.0));
+  ASSERT_TRUE(pool->Submit(2, testing::OpenPlanRequest("hlsd-1.0"), Now(), 0.05));
+  std::vector<RequestPool::Answer> done = Collect(pool.get(), 2);
   ASSERT_EQ(done.size(), 2u);
-  for (const AsyncPlanner::Completion& c : done) {
+  for (const RequestPool::Answer& c : done) {
     const absl::StatusCode expected =
         c.id == 1 ? absl::StatusCode::kNotFound : absl::StatusCode::kDeadlineExceeded;
     EXPECT_EQ(c.response.status().code(), expected) << c.id << ": " << c.response.status();
@@ -113,8 +120,7 @@ TEST_F(AsyncPlannerTest, StoppingWithRequestsInFlightIsBoundedByTheirDeadlines) 
   ASSERT_TRUE(slow.Start());
   std::unique_ptr<AsyncPlanner> pool = Pool("127.0.0.1:" + std::to_string(slow.port()), 2);
   ASSERT_NE(pool, nullptr);
-  ASSERT_TRUE(
-      pool->Submit(1, testing::OpenPlanRequest("hlsd-1.0"), Clock::now() + milliseconds(300)));
+  ASSERT_TRUE(pool->Submit(1, testing::OpenPlanRequest("hlsd-1.0"), Now(), 0.3));
   std::this_thread::sleep_for(milliseconds(100));  // a worker has taken it and is waiting
   const Clock::time_point start = Clock::now();
   pool.reset();

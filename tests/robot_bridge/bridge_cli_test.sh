@@ -73,6 +73,31 @@ if "$BRIDGE" --world 1 --sim physics --physics-config "$WORK/physics.textproto" 
   --server "127.0.0.1:$PORT" 2> "$WORK/pp.err" > /dev/null; then fail "bad physics config accepted"; fi
 grep -q "physics.textproto.*timestep" "$WORK/pp.err" || fail "bad physics config: $(cat "$WORK/pp.err")"
 
+# A simulated network in simulation time (--link-*): the new link drives world 1 across 50 ms
+# each way with jitter and TCP-style stalls; the run is the same twice (seeded, and the robot
+# waits for the server). The flags are refused with --real-time, with a ROS robot, out of range.
+NET="--link-mode predictive --link-delay-ms 50 --link-jitter-ms 10 --link-loss 0.01 --link-stream"
+for i in 1 2; do
+  # shellcheck disable=SC2086
+  "$BRIDGE" --world 1 --policy hlsd-1.0 $NET --server "127.0.0.1:$PORT" --log-level warn \
+    --trajectory "$WORK/net$i.csv" > "$WORK/net$i.txt" ||
+    fail "simulated network (exit $?): $(cat "$WORK/net$i.txt")"
+done
+grep -q "world_001.txt: reached the goal in" "$WORK/net1.txt" || fail "network: $(cat "$WORK/net1.txt")"
+grep -q "simulated network (predictive link): 50.0 ms one way (normal jitter 10.0 ms), 1 % loss, in order" \
+  "$WORK/net1.txt" || fail "network not described: $(cat "$WORK/net1.txt")"
+cmp -s "$WORK/net1.csv" "$WORK/net2.csv" || fail "the simulated network's runs differ"
+for bad in "--link-delay-ms 50 --real-time" "--link-loss 1" "--link-jitter pareto" \
+  "--link-delay-ms 50 --robot ros"; do
+  set +e
+  # shellcheck disable=SC2086
+  timeout 5 "$BRIDGE" --world 1 $bad --server "127.0.0.1:$PORT" > /dev/null 2> "$WORK/net.err"
+  status=$?
+  set -e
+  [ "$status" -eq 2 ] || fail "'$bad': exit $status: $(cat "$WORK/net.err")"
+  grep -q "link\|network" "$WORK/net.err" || fail "'$bad': $(cat "$WORK/net.err")"
+done
+
 # Bad input: an unknown key, a world that does not exist, an unknown policy (every cycle
 # refused by the server: the robot never moves and the run times out, exit 3).
 printf 'rate_hz: 20\nspeed: 3\n' > "$WORK/bad.textproto"

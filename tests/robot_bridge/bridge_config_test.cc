@@ -43,6 +43,13 @@ TEST(BridgeConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file->sim.world, d.sim.world);
   EXPECT_EQ(file->sim.real_time, d.sim.real_time);
   EXPECT_EQ(file->sim.seed, d.sim.seed);
+  EXPECT_EQ(file->sim.network.delay_s, d.sim.network.delay_s);
+  EXPECT_EQ(file->sim.network.jitter_s, d.sim.network.jitter_s);
+  EXPECT_EQ(file->sim.network.jitter, d.sim.network.jitter);
+  EXPECT_EQ(file->sim.network.loss, d.sim.network.loss);
+  EXPECT_EQ(file->sim.network.in_order, d.sim.network.in_order);
+  EXPECT_EQ(file->sim.network.retransmit_s, d.sim.network.retransmit_s);
+  EXPECT_TRUE(file->sim.network.Ideal());
   EXPECT_EQ(file->ros.scan_topic, d.ros.scan_topic);
   EXPECT_EQ(file->ros.goal_topic, d.ros.goal_topic);
   EXPECT_EQ(file->ros.cmd_vel_topic, d.ros.cmd_vel_topic);
@@ -62,6 +69,39 @@ TEST(BridgeConfigTest, TheSyncLinkTakesAnyRateAndThePredictiveOneItsHorizon) {
   EXPECT_EQ(p->loop.horizon.max_in_flight, 2);
   EXPECT_EQ(p->loop.horizon.initial_rtt_s, 0.2);
   EXPECT_FALSE(ParseBridgeConfig("rate_hz: 500 link { mode: \"predictive\" }", "p.textproto").ok());
+}
+
+// The simulated robot's network runs in simulation time: with the old link only when it is
+// not ideal; the new link's horizons always cross it (ideal by default) unless in real time.
+TEST(BridgeConfigTest, TheSimulatedNetworkIsUsedInSimulationTime) {
+  absl::StatusOr<BridgeSettings> s = ParseBridgeConfig(
+      R"pb(sim {
+             network {
+               delay_s: 0.05
+               jitter_s: 0.01
+               jitter: "exponential"
+               loss: 0.01
+               stream: true
+               retransmit_s: 0.3
+             }
+           })pb",
+      "n.textproto");
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->sim.network.delay_s, 0.05);
+  EXPECT_EQ(s->sim.network.jitter_s, 0.01);
+  EXPECT_EQ(s->sim.network.jitter, sim::Jitter::kExponential);
+  EXPECT_EQ(s->sim.network.loss, 0.01);
+  EXPECT_TRUE(s->sim.network.in_order);
+  EXPECT_EQ(s->sim.network.retransmit_s, 0.3);
+  EXPECT_TRUE(s->sim.UsesNetwork(s->loop));
+  const BridgeSettings d;
+  EXPECT_FALSE(d.sim.UsesNetwork(d.loop)) << "sync and ideal: the bridge as it always was";
+  ControlLoopConfig predictive = d.loop;
+  predictive.link_mode = LinkMode::kPredictive;
+  EXPECT_TRUE(d.sim.UsesNetwork(predictive));
+  BridgeSettings real_time;
+  real_time.sim.real_time = true;
+  EXPECT_FALSE(real_time.sim.UsesNetwork(predictive)) << "real time: the real network";
 }
 
 TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
@@ -146,7 +186,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"log { level: \"loud\" }", "log.level"},
         BadConfig{"link { mode: \"fast\" }", "link.link mode 'fast'"},
         BadConfig{"link { mode: \"predictive\" horizon_steps: 0 }", "lookahead.horizon_steps"},
-        BadConfig{"link { mode: \"auto\" max_in_flight: 100 }", "max_in_flight"}));
+        BadConfig{"link { mode: \"auto\" max_in_flight: 100 }", "max_in_flight"},
+        BadConfig{"sim { network { delay_s: -0.01 } }", "sim.network: link delay"},
+        BadConfig{"sim { network { jitter_s: nan } }", "sim.network: link delay"},
+        BadConfig{"sim { network { loss: 1 } }", "sim.network: link loss"},
+        BadConfig{"sim { network { jitter: \"pareto\" } }", "sim.network.jitter"},
+        BadConfig{"sim { real_time: true network { delay_s: 0.05 } }", "simulation time"}));
 
 }  // namespace
 }  // namespace mirage::robot_bridge

@@ -223,6 +223,35 @@ TEST(SimRobotTest, WaitUntilStopsOnTheNearestStep) {
   EXPECT_EQ(robot->result().steps, 2);
 }
 
+// A command that comes back across a simulated network mid-period takes over at the next
+// sub-step boundary, the one before holding until then - sim::Episode's mid-period switch.
+TEST(SimRobotTest, ACommandSentForLaterTakesOverAtItsSubStep) {
+  const robot::Twist before{0.6, 0.0}, after{0.2, 1.0};
+  std::unique_ptr<SimRobot> robot = Make(OpenWorld());
+  ASSERT_NE(robot, nullptr);
+  sim::Episode reference(OpenWorld(), robot->options().episode);
+  robot->SendCommand(before);
+  reference.Step(before);
+  ASSERT_TRUE(robot->WaitUntil(robot->period()).ok());
+  const double t = robot->Now();
+  robot->SendCommandAt(after, t + 0.023);  // 23 ms into the period: from sub-step 5 of 10 on
+  EXPECT_EQ(reference.SubstepAt(0.023), 5);
+  reference.Step(before, 5, after);
+  ASSERT_TRUE(robot->WaitUntil(t + robot->period()).ok());
+  EXPECT_EQ(robot->result().trajectory.size(), reference.result().trajectory.size());
+  EXPECT_EQ(robot->result().trajectory.back().x, reference.result().trajectory.back().x);
+  EXPECT_EQ(robot->result().trajectory.back().y, reference.result().trajectory.back().y);
+  EXPECT_EQ(robot->last_command().w, after.w) << "it holds from then on";
+  // A time that has passed (or is not one) takes effect at once; a later SendCommand wins.
+  robot->SendCommandAt(before, t);
+  EXPECT_EQ(robot->last_command().v, before.v);
+  robot->SendCommandAt(after, robot->Now() + 0.01);
+  robot->SendCommand(robot::Twist{});
+  ASSERT_TRUE(robot->WaitUntil(robot->Now() + robot->period()).ok());
+  EXPECT_EQ(robot->last_command().v, 0.0);
+  EXPECT_EQ(robot->last_command().w, 0.0);
+}
+
 TEST(SimRobotTest, RealTimePacesThePhysicsByTheWallClock) {
   SimRobotOptions options;
   options.real_time = true;
