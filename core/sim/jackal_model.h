@@ -54,8 +54,8 @@ struct JackalConfig {
   double ground_friction = 1.0;  // sliding friction, wheels and ground
   robot::Limits limits;          // the command's velocity and acceleration limits
 
-  // Integration: the implicit integrator, whose velocity-actuator damping is stable at this
-  // step (explicit Euler diverges with stiff velocity actuators on light wheels).
+  // Integration: the implicit integrator, stable at any step; explicit Euler's velocity
+  // servos are stable only while timestep < 2 I / kv (0.23 ms for a bare wheel: docs/physics.md).
   double timestep = 0.002;  // seconds
 
   // Odometry: wheel encoders for v, a gyro for w (robot_localization's use on the Jackal),

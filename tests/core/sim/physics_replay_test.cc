@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/eval/closed_loop.h"
 #include "core/eval/trajectory_replay.h"
+#include "core/planning/planner_factory.h"
 #include "core/sim/barn_world.h"
 #include "core/sim/episode.h"
 #include "core/sim/jackal_model.h"
@@ -76,6 +78,62 @@ TEST(PhysicsReplayTest, TheKinematicOutlineAgreesWithMujocosContacts) {
   EXPECT_GE(collisions, 5) << "the blind controller should collide in most worlds";
   // All contacts but at most one are found within 20 ms (four 5 ms sub-steps) of MuJoCo's.
   EXPECT_GE(agreed, collisions - 1) << agreed << " of " << collisions << " within 20 ms";
+}
+
+// The outline padded by 'pad' metres on every side of every part.
+RobotOutline Padded(RobotOutline outline, double pad) {
+  for (OutlinePart& p : outline.parts) {
+    p.length += 2.0 * pad;
+    p.width += 2.0 * pad;
+  }
+  return outline;
+}
+
+// Where the plan-view outline and MuJoCo part: a planner that keeps no margin (DWA grazes posts
+// with a wheel) can touch in MuJoCo while the plan-view outline is still clear by a fraction of
+// a millimetre - the chassis pitches and rolls on its tyres, so its bodies' plan projections
+// grow a little past their footprints. Three of these DWA runs (world, seed) end in such a
+// contact: the replay misses it with the bare outline and finds it with 1 mm of padding,
+// within two sub-steps of MuJoCo's; world 1 ends in a contact both find; in worlds 2 and 8 DWA
+// gets through, and 1 mm of padding finds no contact MuJoCo did not have.
+TEST(PhysicsReplayTest, WheelGrazesTheOutlineMissesAreWithinAMillimetre) {
+  const std::string barn = testing::BarnDir();
+  eval::ClosedLoopConfig config;  // as `mirage eval --sim physics` runs DWA
+  config.episode.robot_model = PhysicsModelFactory(JackalConfig{});
+  absl::StatusOr<std::unique_ptr<planning::Planner>> dwa =
+      planning::MakeDwaPlanner(planning::PlannerConfig{});
+  ASSERT_TRUE(dwa.ok()) << dwa.status();
+  eval::ReplayConfig bare, padded;
+  padded.collision_outline = Padded(bare.collision_outline, 0.001);
+  struct Run {
+    int world;
+    uint64_t seed;
+    bool missed;  // by the bare outline
+  };
+  int missed = 0;
+  for (const Run& run : {Run{23, 1, true}, Run{133, 1, true}, Run{211, 2, true}, Run{1, 1, false},
+                         Run{2, 1, false}, Run{8, 1, false}}) {
+    SCOPED_TRACE(absl::StrFormat("world %d seed %d", run.world, run.seed));
+    absl::StatusOr<BarnWorld> world =
+        LoadBarnWorld(absl::StrFormat("%s/worlds/world_%03d.txt", barn, run.world),
+                      barn + "/containment_walls.txt");
+    ASSERT_TRUE(world.ok()) << world.status();
+    const eval::RunRecord r = eval::RunClosedLoop(*world, **dwa, config, run.seed);
+    const eval::ReplayResult plain = ReplayTrajectory(*world, r.result.trajectory, bare);
+    const eval::ReplayResult wide = ReplayTrajectory(*world, r.result.trajectory, padded);
+    if (!r.result.collision) {
+      EXPECT_FALSE(plain.collision);
+      EXPECT_FALSE(wide.collision) << "1 mm of padding found a contact MuJoCo did not have";
+      EXPECT_FALSE(run.missed) << "this run no longer ends in a graze";
+      continue;
+    }
+    ASSERT_TRUE(wide.collision) << "more than 1 mm apart";
+    // At MuJoCo's row, or a sub-step or two (5-10 ms) before it.
+    EXPECT_GE(wide.end_row + 2, r.result.trajectory.size() - 1);
+    if (!plain.collision) ++missed;
+    EXPECT_EQ(!plain.collision, run.missed);
+  }
+  EXPECT_EQ(missed, 3);
 }
 
 }  // namespace
