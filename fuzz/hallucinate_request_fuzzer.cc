@@ -6,7 +6,8 @@
 //    the deadline (CANCELLED);
 //  - an answer reads back (proto_convert::FromHallucinateResponse) with its arrays matching its
 //    layout, and every range is a number >= 0 (or +inf, no obstacle), min <= max;
-//  - the answer is within the response budget.
+//  - the answer is within the response budget;
+//  - every request is answered within a bound of compute time (kMaxMs).
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -16,12 +17,25 @@
 #include "mirage/v1/planner_service.pb.h"
 #include "proto/convert/hallucinate_request.h"
 #include "server/hallucinate_rpc.h"
+#include "tests/support/sanitizers.h"
 
 namespace {
 
 namespace v1 = mirage::v1;
 
 bool RangeOk(float r) { return !std::isnan(r) && r >= 0.0f; }
+
+// The cost property (issue 14): every request, answered or refused, within a bound of compute
+// time whatever its values - the work is bounded by the sizes (10000 poses, 4096 beams, and
+// here 4 configurations of 4 samples), each configuration's plan by the plan window. The
+// slowest found on the 2-core VM, 58 ms: 10000 commands spinning in place at 20 rad/s with dt
+// 0.85 ms (its 8 s plan turns 160 rad, a pose kept every 0.1 rad), 4096 beams, 4 samples and
+// the geometry; straight runs, arcs, zigzags, dt 1 ms to 1 s, poses or commands: under 31 ms.
+// 250 ms leaves 4x for a busy CI. The sanitized build (clang -O1, ASan + UBSan) runs it about
+// 48x slower: 2.8 s with the deadline lifted, cancelled at 2.1 s with it; 5 s leaves room and
+// stays within libFuzzer's -timeout (10 s for this harness, fuzz/run_fuzzers.sh), so a slow
+// input is reported as this property. Before, only that timeout bounded a request here.
+constexpr double kMaxMs = mirage::testing::kSanitized ? 5000.0 : 250.0;
 
 }  // namespace
 
@@ -32,13 +46,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   limits.max_response_bytes = size_t{1} << 20;
   limits.max_configurations = 4;
   limits.max_samples = 4;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + std::chrono::seconds(2);
   v1::HallucinateResponse response;
   const grpc::Status status = mirage::server::HandleHallucinate(
       request, mirage::hallucination::HallucinationConfig{}, limits,
       [&] { return std::chrono::steady_clock::now() > deadline; }, &response);
-  FUZZ_LOG("hallucinate: code %d %s, %d configurations", static_cast<int>(status.error_code()),
-           status.error_message().c_str(), response.configurations_size());
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  FUZZ_LOG("hallucinate: code %d %s, %d configurations, %.2f ms",
+           static_cast<int>(status.error_code()), status.error_message().c_str(),
+           response.configurations_size(), ms);
+  FUZZ_CHECK(ms <= kMaxMs, "the request took %.1f ms (code %d), over the %.0f ms bound", ms,
+             static_cast<int>(status.error_code()), kMaxMs);
   if (!status.ok()) {
     const grpc::StatusCode c = status.error_code();
     FUZZ_CHECK(c == grpc::StatusCode::INVALID_ARGUMENT ||

@@ -45,15 +45,38 @@ std::shared_ptr<const PolicyRegistry> PlannerService::registry() const {
 
 namespace {
 
-// gRPC keeps a server's deadlines in whole milliseconds (rounded up from the client's
-// grpc-timeout) and reads its clock through a cache: a call counts as past its deadline only
-// when it is past it by more than that resolution, so an answer that may still reach the
-// client in time is never dropped.
+// gRPC keeps a server's deadlines in whole milliseconds, rounded up from the client's
+// grpc-timeout, and reads its clock through a cache: a deadline less than that resolution
+// away cannot be told from one that has passed (a client's "1u" is 1 ms here), so before
+// planning it counts as passed - no planning for an answer the client may no longer wait for.
+// Once planned, an answer counts as late only when it is past its deadline by more than the
+// resolution, so one that may still reach the client in time is never dropped.
 constexpr std::chrono::milliseconds kDeadlineResolution{1};
 
-bool Expired(std::chrono::system_clock::time_point deadline) {
-  return deadline != std::chrono::system_clock::time_point::max() &&
-         std::chrono::system_clock::now() > deadline + kDeadlineResolution;
+bool Unbounded(std::chrono::system_clock::time_point deadline) {
+  return deadline == std::chrono::system_clock::time_point::max();
+}
+
+// Before planning: less than the resolution away counts as passed.
+bool TooLateToStart(std::chrono::system_clock::time_point deadline) {
+  return !Unbounded(deadline) && std::chrono::system_clock::now() + kDeadlineResolution > deadline;
+}
+
+// After planning: passed by more than the resolution.
+bool TooLateToSend(std::chrono::system_clock::time_point deadline) {
+  return !Unbounded(deadline) && std::chrono::system_clock::now() - kDeadlineResolution > deadline;
+}
+
+// The moment TooLateToSend starts to hold, on the steady clock PlanAhead checks between its
+// steps; none for a deadline over an hour away (no horizon plans that long, and the sum could
+// overflow).
+std::optional<std::chrono::steady_clock::time_point> StepDeadline(
+    std::chrono::system_clock::time_point deadline) {
+  if (Unbounded(deadline)) return std::nullopt;
+  const auto left = (deadline - std::chrono::system_clock::now()) + kDeadlineResolution;
+  if (left > std::chrono::hours(1)) return std::nullopt;
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(left);
 }
 
 }  // namespace
@@ -65,7 +88,7 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
   // An answer past its deadline is one the client no longer waits for: no planning for it.
   // Planning itself is bounded by the request's sizes (docs/service.md), so a call that starts
   // in time cannot keep a core long after its deadline; its late command is dropped below.
-  if (Expired(deadline)) {
+  if (TooLateToStart(deadline)) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
                         "the deadline had passed before planning began; nothing was planned");
   }
@@ -89,8 +112,10 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
   absl::StatusOr<planning::PlanOutput> output;
   if (request.has_lookahead()) {
     const auto start = std::chrono::steady_clock::now();
+    // A horizon stops between steps once its answer would be late.
     absl::StatusOr<remote::PlanAheadOutput> planned =
-        remote::PlanAhead(*planner, *input, proto_convert::ToLookahead(request.lookahead()));
+        remote::PlanAhead(*planner, *input, proto_convert::ToLookahead(request.lookahead()),
+                          robot::Limits{}, StepDeadline(deadline));
     if (!planned.ok()) return proto_convert::ToGrpcStatus(planned.status());
     ahead = std::move(*planned);
     output = ahead->first;
@@ -100,9 +125,8 @@ grpc::Status PlannerService::PlanOnce(const PolicyRegistry& registry,
     output = planner->Plan(*input);
   }
   if (!output.ok()) return proto_convert::ToGrpcStatus(output.status());
-  // A command ready after the deadline is not sent as if in time (gRPC resolves a server's
-  // deadlines to whole milliseconds, so a client's 1 us becomes 1 ms here).
-  if (Expired(deadline)) {
+  // A command ready after the deadline is not sent as if in time.
+  if (TooLateToSend(deadline)) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
                         "the deadline passed while planning; the command was dropped");
   }

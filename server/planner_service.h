@@ -72,9 +72,11 @@ class PlannerService final : public PlannerServiceBase {
   class StreamReactor;
 
   // One cycle for 'request' against 'registry': DEADLINE_EXCEEDED without planning when
-  // 'deadline' (the call's) has passed, and instead of a command finished after it;
-  // INVALID_ARGUMENT for a policy name over
-  // kMaxPolicyNameBytes, NOT_FOUND (quoting the name cut short) for an unknown one.
+  // 'deadline' (the call's; every PlanStream message has its stream's) is less than gRPC's
+  // deadline resolution (1 ms) away, which cannot be told from passed; instead of a command
+  // finished more than that after it; and between the steps of a lookahead's horizon once it
+  // would be. INVALID_ARGUMENT for a policy name over kMaxPolicyNameBytes, NOT_FOUND (quoting
+  // the name cut short) for an unknown one.
   grpc::Status PlanOnce(const PolicyRegistry& registry, const v1::PlanRequest& request,
                         std::chrono::system_clock::time_point deadline,
                         v1::PlanResponse* response) const;

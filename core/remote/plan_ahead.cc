@@ -50,11 +50,19 @@ absl::Status ValidateLookahead(const Lookahead& lookahead) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<PlanAheadOutput> PlanAhead(const planning::Planner& planner,
-                                          const planning::PlanInput& input,
-                                          const Lookahead& lookahead, const robot::Limits& limits) {
+absl::StatusOr<PlanAheadOutput> PlanAhead(
+    const planning::Planner& planner, const planning::PlanInput& input, const Lookahead& lookahead,
+    const robot::Limits& limits, std::optional<std::chrono::steady_clock::time_point> deadline) {
   if (absl::Status st = planning::ValidatePlanInput(input); !st.ok()) return st;
   if (absl::Status st = ValidateLookahead(lookahead); !st.ok()) return st;
+  // Between steps, since a step is one plan: a horizon stops within a plan of its deadline.
+  auto passed = [&](size_t planned) -> absl::Status {
+    if (!deadline || std::chrono::steady_clock::now() <= *deadline) return absl::OkStatus();
+    return absl::DeadlineExceededError(absl::StrCat("the deadline passed after ", planned, " of ",
+                                                    lookahead.steps,
+                                                    " horizon steps were planned"));
+  };
+  if (absl::Status st = passed(0); !st.ok()) return st;
   PlanAheadOutput out;
   out.predicted = Predict(input.velocity, lookahead.in_flight, limits);
   const ScanMover mover(input.scan);
@@ -63,18 +71,22 @@ absl::StatusOr<PlanAheadOutput> PlanAhead(const planning::Planner& planner,
   out.first = *step;
   out.horizon.reserve(static_cast<size_t>(lookahead.steps));
   out.horizon.push_back(step->cmd);
+  out.states.push_back(step->state);
   PredictedState state = out.predicted;
   while (static_cast<int>(out.horizon.size()) < lookahead.steps) {
     if (step->mode == planning::Mode::kGoalReached) {
       out.horizon.push_back(robot::Twist{});
+      out.states.push_back(step->state);
       continue;
     }
+    if (absl::Status st = passed(out.horizon.size()); !st.ok()) return st;
     state = PredictFrom(state, {TimedCommand{step->cmd, lookahead.period_s}}, limits);
     planning::PlanInput next = MoveInput(input, state, &mover);
     next.state = step->state;
     step = planner.Plan(next);
     if (!step.ok()) return step.status();
     out.horizon.push_back(step->cmd);
+    out.states.push_back(step->state);
   }
   return out;
 }

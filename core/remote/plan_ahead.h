@@ -1,6 +1,9 @@
 #ifndef MIRAGE_CORE_REMOTE_PLAN_AHEAD_H_
 #define MIRAGE_CORE_REMOTE_PLAN_AHEAD_H_
 
+#include <chrono>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -39,6 +42,8 @@ struct PlanAheadOutput {
   planning::PlanOutput first;         // the answer for the predicted state (its state: the
                                       // planner state to send with the next request)
   std::vector<robot::Twist> horizon;  // 'steps' commands; horizon[0] == first.cmd
+  std::vector<std::string> states;    // the planner state after each step; states[0] ==
+                                      // first.state (a zero step after a goal keeps the last)
   PredictedState predicted;           // where the first command applies (scan frame)
 };
 
@@ -47,11 +52,15 @@ struct PlanAheadOutput {
 // rolls the plan forward: each next step is planned from the state the previous command leads
 // to in one period, on the same scan moved there, with the previous step's planner state. The
 // steps stop early at a command the planner reports as a goal reached (the rest are zero).
-// Errors: ValidatePlanInput's, ValidateLookahead's, and the planner's.
-absl::StatusOr<PlanAheadOutput> PlanAhead(const planning::Planner& planner,
-                                          const planning::PlanInput& input,
-                                          const Lookahead& lookahead,
-                                          const robot::Limits& limits = robot::Limits{});
+// The work is bounded by the sizes: each step plans on a scan of at most kMaxMovedBeams beams
+// and a path of at most kMaxMovedPathPoints points (MoveInput). With a 'deadline', it is
+// checked before each step: once it has passed, DeadlineExceeded saying how many of the steps
+// were planned (the caller's answer would be late; the rest is not planned).
+// Errors: ValidatePlanInput's, ValidateLookahead's, the deadline's and the planner's.
+absl::StatusOr<PlanAheadOutput> PlanAhead(
+    const planning::Planner& planner, const planning::PlanInput& input, const Lookahead& lookahead,
+    const robot::Limits& limits = robot::Limits{},
+    std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt);
 
 }  // namespace mirage::remote
 

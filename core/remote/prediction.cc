@@ -50,6 +50,28 @@ void FillSegment(const geometry::LidarSpec& layout, geometry::Vec2 a, double the
   }
 }
 
+// 'scan' (more than kMaxMovedBeams beams) as kMaxMovedBeams beams over the same field of view:
+// beam k reads the nearest return of the input beams [k * n / bins, (k + 1) * n / bins) - at
+// the bin's centre, so within a bin's width of where it was - or no return when they have
+// none.
+planning::Scan Binned(const planning::Scan& scan) {
+  const geometry::LidarSpec& in = scan.layout;
+  planning::Scan out{in, std::vector<float>(static_cast<size_t>(kMaxMovedBeams), kNoReturn)};
+  out.layout.beams = kMaxMovedBeams;
+  out.layout.angle_increment = in.angle_increment * in.beams / kMaxMovedBeams;
+  out.layout.angle_min = in.angle_min + 0.5 * (out.layout.angle_increment - in.angle_increment);
+  if (out.layout.angle_min > kTwoPi) out.layout.angle_min -= kTwoPi;  // the same directions
+  const size_t n = scan.ranges.size();
+  for (size_t k = 0; k < out.ranges.size(); ++k) {
+    float& nearest = out.ranges[k];
+    for (size_t i = k * n / out.ranges.size(); i < (k + 1) * n / out.ranges.size(); ++i) {
+      const double r = scan.ranges[i];
+      if (r >= in.range_min && r <= in.range_max) nearest = std::min(nearest, scan.ranges[i]);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 PredictedState PredictFrom(const PredictedState& start, const std::vector<TimedCommand>& commands,
@@ -73,14 +95,23 @@ PredictedState Predict(robot::Twist velocity, const std::vector<TimedCommand>& c
   return PredictFrom(PredictedState{geometry::Pose2{}, velocity}, commands, limits);
 }
 
-ScanMover::ScanMover(const planning::Scan& scan)
-    : layout_(scan.layout),
-      base_(scan.ranges.size()),
-      hit_(scan.ranges.size(), 0),
-      linked_(scan.ranges.size(), 0),
-      cos_(scan.ranges.size()),
-      sin_(scan.ranges.size()) {
-  for (size_t i = 0; i < scan.ranges.size(); ++i) {
+ScanMover::ScanMover(const planning::Scan& scan) {
+  if (scan.layout.beams > kMaxMovedBeams) {
+    Init(Binned(scan));
+  } else {
+    Init(scan);
+  }
+}
+
+void ScanMover::Init(const planning::Scan& scan) {
+  layout_ = scan.layout;
+  const size_t n = scan.ranges.size();
+  base_.assign(n, geometry::Vec2{});
+  hit_.assign(n, 0);
+  linked_.assign(n, 0);
+  cos_.resize(n);
+  sin_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
     const double a = layout_.BeamAngle(static_cast<int>(i));
     cos_[i] = std::cos(a);
     sin_[i] = std::sin(a);
@@ -125,9 +156,15 @@ planning::PlanInput MoveInput(const planning::PlanInput& input, const PredictedS
   out.scan = mover != nullptr ? mover->Move(state.pose) : MoveScan(input.scan, state.pose);
   out.goal = state.pose.InverseTransform(geometry::ClampNorm(input.goal, kFarPoint));
   out.velocity = state.velocity;
-  out.global_path.reserve(input.global_path.size());
-  for (const geometry::Vec2& p : input.global_path) {
-    out.global_path.push_back(state.pose.InverseTransform(geometry::ClampNorm(p, kFarPoint)));
+  // A long path keeps kMaxMovedPathPoints of its points, spread evenly by index from its first
+  // to its last (a dense path keeps its shape; a horizon moves it once per step).
+  const size_t n = input.global_path.size();
+  const size_t keep = std::min(n, static_cast<size_t>(kMaxMovedPathPoints));
+  out.global_path.reserve(keep);
+  for (size_t j = 0; j < keep; ++j) {
+    const size_t i = keep < n ? j * (n - 1) / (keep - 1) : j;
+    const geometry::Vec2 p = geometry::ClampNorm(input.global_path[i], kFarPoint);
+    out.global_path.push_back(state.pose.InverseTransform(p));
   }
   out.max_speed = input.max_speed;
   out.state = input.state;

@@ -83,7 +83,12 @@ v1::PlanRequest SlowRequest(const std::string& policy = "dwa") {
 // least 1 ms, the finest gRPC's C++ client sends; tests/server/raw_deadline_test.sh sends 1 us
 // over raw HTTP/2) on a request that takes
 // longer to plan: before the fix every call that reached the server was planned and answered
-// OK into the void.
+// OK into the void. A fast request (planned well within the millisecond) is not tried here:
+// this client puts its deadlines on the wire in whole milliseconds rounded up from its own
+// millisecond clock, so even a 100 us deadline reaches the server with 1 to 2 ms left, and an
+// answer within them is in time (measured: of 40 Plan and PlanStream calls with 100 us, some
+// were planned and answered OK before their deadline).
+// The raw probe sends the fast request with "1u" for Plan and PlanStream instead.
 TEST_F(BoundedRequestsEndToEndTest, AnExpiredDeadlineIsAnsweredWithoutACommand) {
   v1::PlanResponse response;
   const v1::PlanRequest request = SlowRequest();

@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/remote/plan_ahead.h"
+#include "proto/convert/lookahead.h"
 #include "proto/convert/plan_request.h"
 #include "server/policy_registry.h"
 #include "tests/support/open_plan_request.h"
@@ -26,8 +28,9 @@ namespace mirage::server {
 namespace {
 
 // The bound this test holds every accepted request to: 50 ms of compute on the 2-core VM (a
-// far-goal plan takes at most about 0.5 ms, the largest scan about 12 ms with lfh), 500 ms in
-// sanitized builds (as the plan_request fuzzer's bound).
+// far-goal plan takes at most about 0.5 ms, the largest scan about 12 ms with lfh, the largest
+// lookahead about 22 ms), 500 ms in sanitized builds (as the plan_request fuzzer's bound; the
+// largest lookahead takes about 190 ms there).
 constexpr double kMaxComputeMs = testing::kSanitized ? 500.0 : 50.0;
 // What the whole sweep may add to the process's peak memory (one plan used 7.4 GB before);
 // under ASan its quarantine keeps freed memory (up to 256 MiB) resident.
@@ -164,6 +167,80 @@ TEST_F(FarGoalTest, TheLargestScanIsBoundedToo) {
     ASSERT_TRUE(out.ok()) << policy << ": " << out.status();
     EXPECT_LT(ms, kMaxComputeMs) << policy;
     std::printf("%-16s 100000 beams: %.2f ms\n", policy.c_str(), ms);
+  }
+}
+
+// A request of the largest sizes a lookahead may carry: 100000 beams all round with returns
+// 'range' m away, a global path of 10000 points (0.4 mm apart) towards the goal when
+// 'with_path', 64 commands in flight over 2 s (straight on at 0.5 m/s) and 20 horizon steps.
+v1::PlanRequest LargestLookaheadRequest(const std::string& policy, double bearing, float range,
+                                        bool with_path) {
+  v1::PlanRequest r = FarGoalRequest(policy, 1e9, bearing);
+  constexpr int kBeams = 100000;
+  v1::LaserScan* scan = r.mutable_scan();
+  const float inc = static_cast<float>(2.0 * M_PI / kBeams);
+  scan->set_angle_min(static_cast<float>(-M_PI));
+  scan->set_angle_increment(inc);
+  scan->set_angle_max(scan->angle_min() + (kBeams - 1) * inc);
+  scan->set_range_max(30.0f);
+  scan->clear_ranges();
+  for (int i = 0; i < kBeams; ++i) scan->add_ranges(range);
+  for (int i = 0; with_path && i < 10000; ++i) {
+    v1::Point2D* p = r.mutable_global_path()->add_points();
+    p->set_x(std::cos(bearing) * 4.0 * i / 10000.0);
+    p->set_y(std::sin(bearing) * 4.0 * i / 10000.0);
+  }
+  remote::Lookahead ahead;
+  ahead.in_flight.assign(
+      remote::kMaxInFlight,
+      remote::TimedCommand{{0.5, 0.0}, remote::kMaxInFlightS / remote::kMaxInFlight});
+  ahead.steps = remote::kMaxHorizonSteps;
+  ahead.period_s = 0.1;
+  proto_convert::ToLookaheadProto(ahead, r.mutable_lookahead());
+  return r;
+}
+
+// Issue 14's cost property for lookahead requests: a horizon is 20 plans and a scan moved per
+// step, so at the largest sizes it took 99-123 ms (hlsd), 112-142 ms (lfh) and 135-232 ms (dwa,
+// the most with the path) here before each step's scan was binned to 4096 beams and its path
+// thinned to 1000 points; now at most about 22 ms. Every policy answers within the
+// per-request bound, and the horizon still turns towards the goal (40 degrees left, along the
+// path when there is one) where the returns leave it room.
+TEST_F(FarGoalTest, LookaheadAtTheLargestSizesIsBoundedToo) {
+  const double bearing = 0.7;
+  for (const std::string& policy : registry_->Names()) {
+    for (const bool with_path : {false, true}) {
+      for (const float range : {3.0f, 5.0f, 10.0f}) {
+        const v1::PlanRequest r = LargestLookaheadRequest(policy, bearing, range, with_path);
+        const std::string what = absl::StrFormat("%s, returns %.0f m, %s", policy, range,
+                                                 with_path ? "10000-point path" : "no path");
+        const planning::Planner* planner = registry_->Find(policy);
+        absl::StatusOr<planning::PlanInput> input = proto_convert::ToPlanInput(r);
+        ASSERT_TRUE(input.ok()) << what << ": " << input.status();
+        const auto start = std::chrono::steady_clock::now();
+        absl::StatusOr<remote::PlanAheadOutput> out =
+            remote::PlanAhead(*planner, *input, proto_convert::ToLookahead(r.lookahead()));
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        ASSERT_TRUE(out.ok()) << what << ": " << out.status();
+        EXPECT_LT(ms, kMaxComputeMs) << what;
+        ASSERT_EQ(out->horizon.size(), static_cast<size_t>(remote::kMaxHorizonSteps)) << what;
+        for (const robot::Twist& t : out->horizon) {
+          EXPECT_TRUE(std::isfinite(t.v) && std::isfinite(t.w)) << what;
+        }
+        // 2 s straight on at up to 0.5 m/s: the answer applies about 1 m ahead, still facing
+        // +x, with the goal (and the path) to the left.
+        EXPECT_GT(out->predicted.pose.x, 0.5) << what;
+        EXPECT_NEAR(out->predicted.pose.yaw, 0.0, 1e-9) << what;
+        if (range > 5.0f) {
+          EXPECT_GT(out->horizon[0].w, 0.0)
+              << what << ": mode " << planning::ModeName(out->first.mode) << " ("
+              << out->first.diagnostics.reason << ")";
+        }
+        std::printf("%-16s lookahead 20 steps, %s: %.2f ms\n", policy.c_str(), what.c_str(), ms);
+      }
+    }
   }
 }
 

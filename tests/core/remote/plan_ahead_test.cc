@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace mirage::remote {
@@ -79,6 +81,8 @@ TEST(PlanAheadTest, TheHorizonRollsThePlanForwardWithItsStates) {
     EXPECT_EQ(planner.inputs[k].state, std::string(k, '+')) << k;
   }
   EXPECT_EQ(out->first.state, "+");  // the state to send next: after the first step
+  ASSERT_EQ(out->states.size(), 5u);
+  for (size_t k = 0; k < 5; ++k) EXPECT_EQ(out->states[k], std::string(k + 1, '+')) << k;
 }
 
 TEST(PlanAheadTest, AGoalReachedInTheHorizonEndsItWithZeros) {
@@ -93,6 +97,9 @@ TEST(PlanAheadTest, AGoalReachedInTheHorizonEndsItWithZeros) {
   EXPECT_LT(planner.inputs.size(), 10u);
   EXPECT_EQ(out->horizon.back().v, 0.0);
   EXPECT_EQ(out->horizon.back().w, 0.0);
+  // The zero steps keep the state of the step that reached the goal.
+  ASSERT_EQ(out->states.size(), 10u);
+  EXPECT_EQ(out->states.back(), std::string(planner.inputs.size(), '+'));
 }
 
 TEST(PlanAheadTest, InvalidLookaheadsAreRefusedNamingTheField) {
@@ -138,6 +145,98 @@ TEST(PlanAheadTest, InvalidPlanInputIsRefusedBeforePlanning) {
   EXPECT_EQ(PlanAhead(planner, input, Lookahead{}).status().code(),
             absl::StatusCode::kInvalidArgument);
   EXPECT_TRUE(planner.inputs.empty());
+}
+
+// TowardsGoal that sleeps 'nap' in its call number 'slow_call' (0-based).
+class SlowOnce final : public planning::Planner {
+ public:
+  SlowOnce(size_t slow_call, std::chrono::milliseconds nap) : slow_call_(slow_call), nap_(nap) {}
+  absl::StatusOr<planning::PlanOutput> Plan(const planning::PlanInput& input) const override {
+    if (calls++ == slow_call_) std::this_thread::sleep_for(nap_);
+    return inner_.Plan(input);
+  }
+  const planning::PlannerInfo& info() const override { return inner_.info(); }
+  mutable size_t calls = 0;
+
+ private:
+  TowardsGoal inner_;
+  size_t slow_call_;
+  std::chrono::milliseconds nap_;
+};
+
+// The deadline is checked between steps: a horizon whose third plan outlasts it stops there,
+// saying so, instead of planning the 17 steps left for an answer that would be late.
+TEST(PlanAheadTest, ADeadlineStopsTheHorizonBetweenSteps) {
+  Lookahead ahead;
+  ahead.steps = kMaxHorizonSteps;
+  const planning::PlanInput input = Input({50.0, 0.0});
+  SlowOnce slow(2, std::chrono::milliseconds(250));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+  absl::StatusOr<PlanAheadOutput> out = PlanAhead(slow, input, ahead, robot::Limits{}, deadline);
+  ASSERT_EQ(out.status().code(), absl::StatusCode::kDeadlineExceeded) << out.status();
+  EXPECT_NE(out.status().message().find("after 3 of 20 horizon steps"), std::string::npos)
+      << out.status();
+  EXPECT_EQ(slow.calls, 3u);
+
+  // Passed already: nothing is planned. Far off: every step is.
+  SlowOnce late(99, std::chrono::milliseconds(0));
+  out = PlanAhead(late, input, ahead, robot::Limits{}, std::chrono::steady_clock::now());
+  ASSERT_EQ(out.status().code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_NE(out.status().message().find("after 0 of 20"), std::string::npos) << out.status();
+  EXPECT_EQ(late.calls, 0u);
+  out = PlanAhead(late, input, ahead, robot::Limits{},
+                  std::chrono::steady_clock::now() + std::chrono::seconds(10));
+  ASSERT_TRUE(out.ok()) << out.status();
+  EXPECT_EQ(out->horizon.size(), 20u);
+}
+
+// The sizes that set a horizon's cost are bounded per step: a 100000-beam scan is planned on
+// as kMaxMovedBeams bins of the same field of view, each keeping its nearest return (a post
+// 1 m away among returns 3 m away stays where it is), and a 10000-point path as 1000 of its
+// points from its first to its last. A real sensor's scan is planned on as it is.
+TEST(PlanAheadTest, LargeScansAndLongPathsAreBoundedForEveryStep) {
+  constexpr int kBeams = 100000;
+  planning::PlanInput input = Input({4.0, 0.0});
+  input.scan.layout.beams = kBeams;
+  input.scan.layout.range_max = 30.0;
+  input.scan.layout.angle_increment = 2.0 * 2.35619449 / (kBeams - 1);
+  input.scan.ranges.assign(kBeams, 3.0f);
+  const std::vector<int> posts = {0, 777, 24000, 50001, 99999};
+  for (int i : posts) input.scan.ranges[static_cast<size_t>(i)] = 1.0f;
+  for (int i = 0; i < 10000; ++i) input.global_path.push_back({4.0 * i / 9999.0, 0.0});
+  TowardsGoal planner;
+  ASSERT_TRUE(PlanAhead(planner, input, Lookahead{}).ok());
+  const planning::Scan& seen = planner.inputs.at(0).scan;
+  ASSERT_EQ(seen.layout.beams, kMaxMovedBeams);
+  ASSERT_EQ(seen.ranges.size(), static_cast<size_t>(kMaxMovedBeams));
+  const geometry::LidarSpec& in = input.scan.layout;
+  const double fov = in.angle_increment * kBeams;
+  EXPECT_NEAR(seen.layout.angle_increment * kMaxMovedBeams, fov, 1e-9);
+  EXPECT_NEAR(seen.layout.angle_min - 0.5 * seen.layout.angle_increment,
+              in.angle_min - 0.5 * in.angle_increment, 1e-9);
+  // Nothing moved: each bin reads its nearest return, the post in its bin, 3 m elsewhere.
+  std::vector<float> expected(static_cast<size_t>(kMaxMovedBeams), 3.0f);
+  for (int i : posts) {
+    size_t bin = 0;  // bin k holds the beams [k * n / bins, (k + 1) * n / bins)
+    while ((bin + 1) * kBeams / kMaxMovedBeams <= static_cast<size_t>(i)) ++bin;
+    expected[bin] = 1.0f;
+  }
+  EXPECT_EQ(seen.ranges, expected);
+  const std::vector<geometry::Vec2>& path = planner.inputs[0].global_path;
+  ASSERT_EQ(path.size(), static_cast<size_t>(kMaxMovedPathPoints));
+  EXPECT_EQ(path.front().x, 0.0);
+  EXPECT_NEAR(path.back().x, 4.0, 1e-12);
+  for (size_t j = 1; j < path.size(); ++j) EXPECT_GT(path[j].x, path[j - 1].x) << j;
+
+  // 1081 beams (a UST-20LX): kept as they are.
+  planning::PlanInput real = Input({4.0, 0.0});
+  real.scan.layout.beams = 1081;
+  real.scan.layout.angle_increment = 2.0 * 2.35619449 / 1080.0;
+  real.scan.ranges.assign(1081, 2.0f);
+  TowardsGoal sensor;
+  ASSERT_TRUE(PlanAhead(sensor, real, Lookahead{}).ok());
+  EXPECT_EQ(sensor.inputs.at(0).scan.layout.beams, 1081);
+  EXPECT_EQ(sensor.inputs[0].scan.ranges, real.scan.ranges);
 }
 
 }  // namespace
