@@ -60,13 +60,15 @@ void PipelinedPlanning::Collect(double t, PipelinedCycle* out) {
     }
     const int64_t malformed = client_.malformed();
     if (client_.OnAnswer(c.id, std::min(t, c.arrived_at), proto_convert::FromHorizon(r),
-                         r.planner_state())) {
+                         r.planner_state(), proto_convert::FromHorizonStates(r))) {
       mode_ = r.mode();
       server_ = c.server;
       last_error_.clear();
     } else if (client_.malformed() > malformed) {
       ++out->errors;
-      last_error_ = "a malformed horizon (not the steps asked for, or not finite): dropped";
+      last_error_ =
+          "a malformed horizon (not the steps asked for, not finite, or its states not one a "
+          "step): dropped";
     }
     out->rtt_ms = 1e3 * client_.last_rtt_s();
   }

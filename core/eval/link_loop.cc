@@ -65,6 +65,7 @@ struct Answer {
   double arrival = 0.0;
   std::vector<robot::Twist> horizon;
   std::string state;
+  std::vector<std::string> step_states;
 };
 
 // One run over a simulated link: the episode stepped a period at a time, the requests and
@@ -170,7 +171,9 @@ class LinkRun {
     size_t delivered = 0;
     for (; delivered < answers_.size() && answers_[delivered].arrival <= t + 1e-12; ++delivered) {
       const Answer& a = answers_[delivered];
-      if (!client_.OnAnswer(a.id, a.arrival, a.horizon, a.state)) ++record_->link.dropped;
+      if (!client_.OnAnswer(a.id, a.arrival, a.horizon, a.state, a.step_states)) {
+        ++record_->link.dropped;
+      }
     }
     answers_.erase(answers_.begin(), answers_.begin() + static_cast<long>(delivered));
 
@@ -203,7 +206,7 @@ class LinkRun {
       client_.OnFailure(request.id);
       return;
     }
-    answers_.push_back({request.id, t + *rtt, out->horizon, out->first.state});
+    answers_.push_back({request.id, t + *rtt, out->horizon, out->first.state, out->states});
   }
 
   void Drive(int switch_substep, const robot::Twist& cmd) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace mirage::remote {
 namespace {
@@ -10,12 +11,14 @@ constexpr double kTimeTolerance = 1e-9;  // seconds
 }  // namespace
 
 bool CommandSchedule::Accept(uint64_t request, double apply_at, double period_s,
-                             const std::vector<robot::Twist>& horizon, double now) {
+                             const std::vector<robot::Twist>& horizon, double now,
+                             std::vector<std::string> states) {
   if (request <= newest_request_ || horizon.empty() || !(period_s > 0.0) ||
       !std::isfinite(apply_at)) {
     return false;
   }
-  Segment segment{apply_at, period_s, horizon};
+  if (states.size() != horizon.size()) states.clear();
+  Segment segment{apply_at, period_s, horizon, std::move(states)};
   if (segment.End() <= now) return false;
   newest_request_ = request;
   // The new horizon replaces everything from its start on; earlier ones end there.
@@ -24,6 +27,7 @@ bool CommandSchedule::Accept(uint64_t request, double apply_at, double period_s,
     Segment& last = segments_.back();
     const double keep = std::ceil((apply_at - last.start) / last.period);
     last.steps.resize(std::min(last.steps.size(), static_cast<size_t>(std::max(0.0, keep))));
+    if (!last.states.empty()) last.states.resize(last.steps.size());
   }
   segments_.push_back(std::move(segment));
   return true;
@@ -48,6 +52,13 @@ std::optional<robot::Twist> CommandSchedule::CommandAt(double t) const {
   const Segment* s = At(t, &step);
   if (s == nullptr) return std::nullopt;
   return s->steps[step];
+}
+
+std::optional<std::string> CommandSchedule::StateAfter(double t) const {
+  size_t step = 0;
+  const Segment* s = At(t, &step);
+  if (s == nullptr || s->states.empty()) return std::nullopt;
+  return s->states[step];
 }
 
 std::vector<TimedCommand> CommandSchedule::Between(double from, double to) const {

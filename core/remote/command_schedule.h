@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/remote/timed_command.h"
@@ -23,12 +24,19 @@ class CommandSchedule {
  public:
   // False (and nothing changes) when 'request' is not newer than the newest accepted one, when
   // the horizon is empty or its period not positive, or when it ends at or before 'now'.
+  // 'states': the planner state after each step (as many as the steps), or none.
   bool Accept(uint64_t request, double apply_at, double period_s,
-              const std::vector<robot::Twist>& horizon, double now);
+              const std::vector<robot::Twist>& horizon, double now,
+              std::vector<std::string> states = {});
 
   // The command to play at time 't': the step of the horizon that covers 't' (so a late answer
   // plays the step that fits its age); nullopt before the first horizon and after the last.
   std::optional<robot::Twist> CommandAt(double t) const;
+
+  // The planner state once the step playing at 't' is done (what the planner would hold had it
+  // planned every period itself); nullopt when no step covers 't' or its horizon came without
+  // states.
+  std::optional<std::string> StateAfter(double t) const;
 
   // What the robot will carry out from 'from' to 'to' by this schedule, as the commands of a
   // Lookahead (a gap without a horizon is a zero command: the robot stops there).
@@ -49,6 +57,7 @@ class CommandSchedule {
     double start = 0.0;  // the first step applies here
     double period = 0.0;
     std::vector<robot::Twist> steps;
+    std::vector<std::string> states;  // after each step, or empty
     double End() const { return start + period * static_cast<double>(steps.size()); }
   };
   // The segment playing at 't' and its step, or nullptr.

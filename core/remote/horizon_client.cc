@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 
@@ -91,13 +92,15 @@ PendingRequest HorizonClient::Send(double now, double scan_age_s) {
       r.lookahead.in_flight.push_back(c);
     }
   }
-  r.state = state_;
+  // The state once the step before apply_at is played; the newest answer's when the schedule
+  // does not say (none yet, a gap, a server without step states).
+  r.state = schedule_.StateAfter(r.apply_at - period).value_or(state_);
   pending_.push_back(r);
   return r;
 }
 
 bool HorizonClient::OnAnswer(uint64_t id, double now, const std::vector<robot::Twist>& horizon,
-                             const std::string& state) {
+                             const std::string& state, std::vector<std::string> step_states) {
   auto it = std::find_if(pending_.begin(), pending_.end(),
                          [id](const PendingRequest& p) { return p.id == id; });
   if (it == pending_.end()) return false;
@@ -109,7 +112,14 @@ bool HorizonClient::OnAnswer(uint64_t id, double now, const std::vector<robot::T
     ++malformed_;
     return false;
   }
-  if (!schedule_.Accept(id, request.apply_at, config_.period_s, horizon, now)) return false;
+  if (!step_states.empty() && step_states.size() != horizon.size()) {
+    ++malformed_;
+    return false;
+  }
+  if (!schedule_.Accept(id, request.apply_at, config_.period_s, horizon, now,
+                        std::move(step_states))) {
+    return false;
+  }
   state_ = state;
   return true;
 }

@@ -71,8 +71,13 @@ class HorizonClient {
   // or sent before a Reset) id, a horizon that is not the steps asked for or not finite
   // (malformed(): a server to distrust), older than an accepted answer, or its horizon is over.
   // Its round trip is measured either way; an abandoned request counts as its age then.
+  // 'state' is the planner state after the first step; 'step_states' (one per step, or none
+  // from a server that sends only the first) after each, so that a request sends the state of
+  // the step played just before its answer applies - the planner's state machine (recovery's
+  // phases) then advances one step per period however many requests are in flight, rather
+  // than one per round trip.
   bool OnAnswer(uint64_t id, double now, const std::vector<robot::Twist>& horizon,
-                const std::string& state);
+                const std::string& state, std::vector<std::string> step_states = {});
   // Request 'id' failed (an error, a deadline): its slot is free.
   void OnFailure(uint64_t id);
   // Forgets the horizons, the planner state and the requests in flight (a new goal, a safety

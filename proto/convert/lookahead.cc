@@ -41,6 +41,8 @@ void ToHorizon(const remote::PlanAheadOutput& out, v1::PlanResponse* response) {
     h->set_v(t.v);
     h->set_w(t.w);
   }
+  response->clear_horizon_states();
+  for (const std::string& s : out.states) response->add_horizon_states(s);
   v1::Pose2D* p = response->mutable_predicted_pose();
   p->set_x(out.predicted.pose.x);
   p->set_y(out.predicted.pose.y);
@@ -56,6 +58,10 @@ std::vector<robot::Twist> FromHorizon(const v1::PlanResponse& response) {
   out.reserve(static_cast<size_t>(response.horizon_size()));
   for (const v1::Twist2D& t : response.horizon()) out.push_back({t.v(), t.w()});
   return out;
+}
+
+std::vector<std::string> FromHorizonStates(const v1::PlanResponse& response) {
+  return {response.horizon_states().begin(), response.horizon_states().end()};
 }
 
 }  // namespace mirage::proto_convert

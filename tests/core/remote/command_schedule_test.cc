@@ -75,6 +75,22 @@ TEST(CommandScheduleTest, ANewHorizonReplacesTheOldFromItsStartOn) {
   EXPECT_FALSE(s.CommandAt(0.21).has_value());
 }
 
+TEST(CommandScheduleTest, TheStateAfterAStepIsThatOfTheHorizonPlayingIt) {
+  CommandSchedule s;
+  ASSERT_TRUE(s.Accept(1, 0.0, 0.05, Horizon(10, 3), 0.0, {"a0", "a1", "a2"}));
+  ASSERT_TRUE(s.Accept(2, 0.10, 0.05, Horizon(20, 3), 0.05, {"b0", "b1", "b2"}));
+  EXPECT_EQ(s.StateAfter(0.0), "a0");
+  EXPECT_EQ(s.StateAfter(0.07), "a1");
+  EXPECT_EQ(s.StateAfter(0.10), "b0");  // the new horizon from its start on
+  EXPECT_EQ(s.StateAfter(0.24), "b2");
+  EXPECT_FALSE(s.StateAfter(0.25).has_value());  // past the last step
+  EXPECT_FALSE(s.StateAfter(-0.01).has_value());
+  // A horizon without states (or not one a step) says nothing.
+  ASSERT_TRUE(s.Accept(3, 0.30, 0.05, Horizon(30, 2), 0.25, {"c0"}));
+  EXPECT_FALSE(s.StateAfter(0.30).has_value());
+  EXPECT_EQ(s.CommandAt(0.30)->v, 30);
+}
+
 TEST(CommandScheduleTest, BetweenListsWhatTheRobotWillDoWithItsGaps) {
   CommandSchedule s;
   ASSERT_TRUE(s.Accept(1, 0.1, 0.05, Horizon(1, 2), 0.0));

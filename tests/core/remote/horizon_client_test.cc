@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace mirage::remote {
@@ -188,6 +189,66 @@ TEST(HorizonClientTest, TheScansAgeIsInFlightToo) {
   EXPECT_DOUBLE_EQ(s.lookahead.in_flight[0].cmd.v, 0.5);
   EXPECT_NEAR(s.lookahead.in_flight[1].cmd.v, 0.51, 1e-12);  // this period's, as played
   EXPECT_NEAR(TotalDuration(s.lookahead.in_flight), s.apply_at - 0.15 + 0.03, 1e-9);
+}
+
+// A planner whose state counts the periods it has planned (recovery's phases are such a
+// count): the server rolls it through the horizon, step by step. With a round trip of four
+// periods and requests every period, each request carries the count of the step the robot
+// plays just before its answer applies, so the count keeps up with the periods - not the
+// newest answer's own, which would advance once per round trip and stretch a 10-cycle back-up
+// into 40. Without step states (an older server) the newest answer's state is sent, as before.
+TEST(HorizonClientTest, ThePlannerStateAdvancesAPeriodAtATimeWithRequestsInFlight) {
+  for (bool with_states : {true, false}) {
+    SCOPED_TRACE(with_states ? "step states" : "first state only");
+    HorizonClientConfig config = Config();
+    config.max_in_flight = 8;
+    config.initial_rtt_s = 0.2;
+    config.rtt_deviations = 0.0;
+    HorizonClient client(config);
+    struct InFlight {
+      uint64_t id;
+      int arrives;  // cycle
+      int state;    // the count sent
+    };
+    std::vector<InFlight> flight;
+    std::vector<int> sent;
+    for (int cycle = 0; cycle < 40; ++cycle) {
+      const double t = 0.05 * cycle;
+      for (auto it = flight.begin(); it != flight.end();) {
+        if (it->arrives != cycle) {
+          ++it;
+          continue;
+        }
+        std::vector<std::string> states;
+        for (int k = 1; k <= 6; ++k) states.push_back(std::to_string(it->state + k));
+        client.OnAnswer(it->id, t, Horizon(0.5, 6), states[0],
+                        with_states ? states : std::vector<std::string>{});
+        it = flight.erase(it);
+      }
+      client.PlayAt(t, Open(), robot::Twist{0.5, 0.0});
+      ASSERT_TRUE(client.CanSend(t));
+      const PendingRequest r = client.Send(t);
+      const int count = r.state.empty() ? 0 : std::stoi(r.state);
+      sent.push_back(count);
+      flight.push_back({r.id, cycle + 4, count});  // back four periods later
+    }
+    // Requests sent before any answer came share a state, so the count moves in jumps of a
+    // round trip (4) - at one per period on average.
+    const int advance = sent[39] - sent[19];
+    if (with_states) {
+      EXPECT_NEAR(advance, 20, 4) << "a step per period";
+    } else {
+      EXPECT_LE(advance, 6) << "a step per round trip";
+    }
+  }
+}
+
+// An answer whose states are not one per step is malformed: dropped, counted.
+TEST(HorizonClientTest, StepStatesNotOneAStepAreMalformed) {
+  HorizonClient client(Config());
+  const PendingRequest r = client.Send(0.0);
+  EXPECT_FALSE(client.OnAnswer(r.id, 0.05, Horizon(0.5, 6), "a", {"a", "b"}));
+  EXPECT_EQ(client.malformed(), 1);
 }
 
 TEST(HorizonClientTest, ResetForgetsTheHorizonAndTheState) {
