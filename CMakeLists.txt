@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(mirage VERSION 0.1.0 LANGUAGES CXX)
+project(mirage VERSION 0.1.0 LANGUAGES C CXX)  # C: the DDS IDL compiler's generated types
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

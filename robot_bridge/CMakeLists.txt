@@ -33,6 +33,8 @@ mirage_library(robot_bridge_sim
 
 # The ROS 1 robot backend and mirage-ros-sim, when ROS is found (MIRAGE_WITH_ROS).
 add_subdirectory(ros)
+# The ROS 2 robot backend on DDS, when Cyclone DDS is found (MIRAGE_WITH_ROS2).
+add_subdirectory(ros2)
 
 # mirage-bridge: the simulated robot always, ROS 1 when it was built. bridge_app.cc is the
 # process (BridgeApp), bridge_main.cc its flags. The robot's binary draws no pictures (no Cairo):

@@ -19,6 +19,9 @@ PACKAGES=(
   # ROS 1: the bridge's ROS backend and mirage-ros-sim; roscore and rostopic for their test
   ros-core libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
+  # ROS 2 on DDS: Cyclone DDS and its IDL compiler (idlc, only recommended by -dev) for the
+  # bridge's ROS 2 backend (robot_bridge/ros2, docs/design/ros2_backend.md)
+  cyclonedds-dev cyclonedds-tools
 )
 # The container test (tests/containers/containers_test.sh, docs/containers.md): podman and
 # compose, and debootstrap for the base image; yamllint for the manifests. Installed with their

@@ -242,6 +242,15 @@ target_compile_definitions(simulated_network_end_to_end_test
 add_dependencies(simulated_network_end_to_end_test mirage-server)
 mirage_test(sim_robot_test robot_bridge/sim_robot_test.cc DEPS mirage::robot_bridge_sim mirage::dwa)
 
+# The robot bridge, ROS 2 on DDS (built when robot_bridge/ros2 is: MIRAGE_WITH_ROS2): ROS 2's
+# names, and the bytes Cyclone DDS puts on the wire against a hand-written XCDR1 encoding, on
+# loopback only (the tests set CYCLONEDDS_URI to tests/robot_bridge/ros2/cyclonedds_loopback.xml),
+# each test in a domain of its own (60-99) so parallel tests don't cross.
+if(TARGET mirage::robot_bridge_ros2)
+  mirage_test(ros2_names_test robot_bridge/ros2/ros2_names_test.cc DEPS mirage::robot_bridge_ros2)
+  mirage_test(ros2_cdr_test robot_bridge/ros2/ros2_cdr_test.cc DEPS mirage::robot_bridge_ros2)
+endif()
+
 # The robot bridge, ROS (built when robot_bridge/ros is: MIRAGE_WITH_ROS): the message conversions,
 # then against a real roscore (ros_robot_test.sh starts it) RosRobot with in-process peers and
 # mirage-ros-sim driven through a RosRobot; those two binaries only run under the script.
