@@ -31,6 +31,12 @@ mirage_library(robot_bridge_sim
   DEPS mirage::sim mirage::planner_api absl::status absl::statusor absl::strings
        absl::synchronization absl::time Threads::Threads)
 
+# The ROS-free part of the ROS backends' message conversions (both ROS versions use it).
+mirage_library(robot_bridge_convert
+  SOURCES
+    scan_convert.cc
+  DEPS mirage::planner_api mirage::geometry absl::status absl::strings)
+
 # The ROS 1 robot backend and mirage-ros-sim, when ROS is found (MIRAGE_WITH_ROS).
 add_subdirectory(ros)
 # The ROS 2 robot backend on DDS, when Cyclone DDS is found (MIRAGE_WITH_ROS2).

@@ -248,6 +248,8 @@ mirage_test(sim_robot_test robot_bridge/sim_robot_test.cc DEPS mirage::robot_bri
 # each test in a domain of its own (60-99) so parallel tests don't cross.
 if(TARGET mirage::robot_bridge_ros2)
   mirage_test(ros2_names_test robot_bridge/ros2/ros2_names_test.cc DEPS mirage::robot_bridge_ros2)
+  mirage_test(ros2_convert_test robot_bridge/ros2/ros2_convert_test.cc
+              DEPS mirage::robot_bridge_ros2)
   mirage_test(ros2_cdr_test robot_bridge/ros2/ros2_cdr_test.cc DEPS mirage::robot_bridge_ros2)
 endif()
 

@@ -42,8 +42,8 @@ mirage_library(robot_bridge_ros
   SOURCES
     ros_convert.cc
     ros_robot.cc
-  DEPS mirage::planner_api mirage::logging absl::status absl::statusor absl::strings
-       Threads::Threads)
+  DEPS mirage::planner_api mirage::robot_bridge_convert mirage::logging absl::status
+       absl::statusor absl::strings Threads::Threads)
 # PUBLIC: ros_convert.h includes message headers (imported: on the SYSTEM include path).
 target_link_libraries(mirage_robot_bridge_ros PUBLIC PkgConfig::ROSCPP)
 target_compile_definitions(mirage_robot_bridge_ros INTERFACE MIRAGE_HAVE_ROS=1)

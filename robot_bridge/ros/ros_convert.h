@@ -17,22 +17,13 @@
 #include "core/geometry/pose.h"
 #include "core/planning/planner.h"
 #include "core/robot/unicycle.h"
+#include "robot_bridge/scan_convert.h"  // SameFrame, YawFromQuaternion(x, y, z, w)
 
 namespace mirage::robot_bridge {
 
 // The scan of a sensor_msgs/LaserScan, with 'mount' (the laser's pose in the base frame) as
-// the layout's mount. Beams = ranges.size(); beam i is at angle_min + i * angle_increment, as
-// the message defines it, in double precision:
-// - when angle_max agrees with that (to 1e-5 rad: float32 rounding), the increment is
-//   (angle_max - angle_min) / (beams - 1), so both ends are the message's own angles, and a
-//   full circle that float rounding pushed past 2 pi by less than 1e-5 rad is trimmed to 2 pi;
-// - otherwise (a driver whose angle_max means something else) the message's increment is kept.
-// A clockwise scan (negative increment) is reversed into counter-clockwise order.
-// Ranges follow REP 117: NaN (an invalid reading) and negative values become +inf (no return),
-// -inf ("too close to measure") becomes range_min (an obstacle as close as the sensor sees);
-// +inf and values outside [range_min, range_max] are kept (the Scan conventions apply).
-// InvalidArgument for no ranges, non-finite angles or limits, a zero increment with several
-// beams, or a layout LidarSpec::Validate refuses. 'out->ranges' keeps its allocation.
+// the layout's mount: ScanFromFields (robot_bridge/scan_convert.h) of the message's fields - its
+// angles, REP 117 and its errors.
 absl::Status ScanFromMessage(const sensor_msgs::LaserScan& msg, const geometry::Pose2& mount,
                              planning::Scan* out);
 
@@ -52,10 +43,6 @@ absl::Status OdometryFromMessage(const nav_msgs::Odometry& msg, geometry::Pose2*
 double YawFromQuaternion(const geometry_msgs::Quaternion& q);
 // The unit quaternion of a rotation by 'yaw' about z.
 geometry_msgs::Quaternion QuaternionFromYaw(double yaw);
-
-// True when two tf frame ids name the same frame: equal once a leading '/' (tf1 style) is
-// dropped from each.
-bool SameFrame(const std::string& a, const std::string& b);
 
 }  // namespace mirage::robot_bridge
 

@@ -47,8 +47,11 @@ target_include_directories(mirage_ros2_msgs SYSTEM PUBLIC ${_gen})
 target_link_libraries(mirage_ros2_msgs PUBLIC CycloneDDS::ddsc)
 set_target_properties(mirage_ros2_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# ROS 2's naming (topic names on the wire, namespaces, the domain).
+# ROS 2's naming (topic names on the wire, namespaces, the domain) and its messages <-> the
+# core's types.
 mirage_library(robot_bridge_ros2
   SOURCES
+    ros2_convert.cc
     ros2_names.cc
-  DEPS mirage::ros2_msgs mirage::common absl::status absl::statusor absl::strings)
+  DEPS mirage::ros2_msgs mirage::robot_bridge_convert mirage::common absl::status absl::statusor
+       absl::strings)
