@@ -62,19 +62,16 @@ absl::Status ApplyLinkFlags(const BridgeAppOptions& o, BridgeSettings* s) {
         "--link-delay-ms, --link-jitter-ms, --link-jitter, --link-loss, --link-stream and "
         "--link-retransmit-ms simulate a network for the simulated robot (--robot sim)");
   }
-  sim::LinkConfig n;
-  n.delay_s = o.network.delay_ms / 1e3;
-  n.jitter_s = o.network.jitter_ms / 1e3;
-  if (absl::Status st = sim::ParseJitter(o.network.jitter, &n.jitter); !st.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("--link-jitter: ", st.message()));
+  const BridgeAppOptions::Network& f = o.network;
+  absl::StatusOr<sim::LinkConfig> n = sim::LinkFromMilliseconds(f.delay_ms, f.jitter_ms, f.jitter,
+                                                                f.loss, f.stream, f.retransmit_ms);
+  if (!n.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--link-jitter: ", n.status().message()));
   }
-  n.loss = o.network.loss;
-  n.in_order = o.network.stream;
-  n.retransmit_s = o.network.retransmit_ms / 1e3;
-  if (absl::Status st = n.Validate(); !st.ok()) {
+  if (absl::Status st = n->Validate(); !st.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("--link-*: ", st.message()));
   }
-  s->sim.network = n;
+  s->sim.network = *n;
   return absl::OkStatus();
 }
 

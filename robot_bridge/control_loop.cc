@@ -97,8 +97,7 @@ ControlLoop::ControlLoop(const ControlLoopConfig& config, RobotBackend* robot, P
       link_(link),
       navigator_(config.navigator),
       network_(network),
-      auto_switch_(network != nullptr ? config.period() * config.deadline_fraction
-                                      : config.request_deadline_s()) {
+      auto_switch_(SyncDeadline()) {  // config_ and network_ are set by then
   start_wall_ = SteadySeconds();
   if (pool == nullptr) pool = network;
   if (config_.link_mode != LinkMode::kSync && pool != nullptr) {

@@ -59,8 +59,8 @@ void PipelinedPlanning::Collect(double t, PipelinedCycle* out) {
       continue;
     }
     const int64_t malformed = client_.malformed();
-    if (client_.OnAnswer(c.id, std::min(t, c.arrived_at), proto_convert::FromHorizon(r),
-                         r.planner_state(), proto_convert::FromHorizonStates(r))) {
+    if (client_.OnAnswer(c.id, c.arrived_at, proto_convert::FromHorizon(r), r.planner_state(),
+                         proto_convert::FromHorizonStates(r))) {
       mode_ = r.mode();
       server_ = c.server;
       last_error_.clear();

@@ -75,6 +75,19 @@ absl::Status ScanFromFields(const LaserScanFields& msg, const float* ranges, siz
   return absl::OkStatus();
 }
 
+absl::Status OdometryFromFields(const OdometryFields& f, geometry::Pose2* pose,
+                                robot::Twist* velocity) {
+  for (double v : {f.x, f.y, f.qx, f.qy, f.qz, f.qw, f.v, f.w}) {
+    if (!std::isfinite(v)) return absl::InvalidArgumentError("Odometry has non-finite values");
+  }
+  if (f.qx == 0.0 && f.qy == 0.0 && f.qz == 0.0 && f.qw == 0.0) {
+    return absl::InvalidArgumentError("Odometry orientation is a zero quaternion");
+  }
+  *pose = {f.x, f.y, YawFromQuaternion(f.qx, f.qy, f.qz, f.qw)};
+  *velocity = {f.v, f.w};
+  return absl::OkStatus();
+}
+
 double YawFromQuaternion(double x, double y, double z, double w) {
   // Both arguments scale with |q|^2, so q need not be normalised.
   return geometry::NormalizeAngle(std::atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z));

@@ -2,8 +2,9 @@
 #define MIRAGE_ROBOT_BRIDGE_SCAN_CONVERT_H_
 
 // The ROS-free part of the ROS backends' conversions: a LaserScan's fields -> the core's Scan,
-// a quaternion's yaw, frame names. ROS 1 (robot_bridge/ros) and ROS 2 (robot_bridge/ros2) pass
-// their messages' fields through these, so the two give the same scans bit for bit.
+// an Odometry's -> pose and velocity, a quaternion's yaw, frame names. ROS 1 (robot_bridge/ros) and
+// ROS 2 (robot_bridge/ros2) pass their messages' fields through these, so the two give the same
+// scans bit for bit.
 
 #include <cstddef>
 #include <string>
@@ -11,6 +12,7 @@
 #include "absl/status/status.h"
 #include "core/geometry/pose.h"
 #include "core/planning/planner.h"
+#include "core/robot/unicycle.h"
 
 namespace mirage::robot_bridge {
 
@@ -39,6 +41,19 @@ struct LaserScanFields {
 // its allocation.
 absl::Status ScanFromFields(const LaserScanFields& fields, const float* ranges, size_t n,
                             const geometry::Pose2& mount, planning::Scan* out);
+
+// The fields of a nav_msgs/Odometry a planar robot uses: the pose's position and orientation,
+// the twist's linear.x and angular.z (in the child frame, the base).
+struct OdometryFields {
+  double x = 0.0, y = 0.0;
+  double qx = 0.0, qy = 0.0, qz = 0.0, qw = 1.0;
+  double v = 0.0, w = 0.0;
+};
+
+// The base's pose in the odometry frame (x, y, the quaternion's yaw) and its velocity (v, w).
+// InvalidArgument for non-finite values or a zero quaternion.
+absl::Status OdometryFromFields(const OdometryFields& fields, geometry::Pose2* pose,
+                                robot::Twist* velocity);
 
 // The yaw of quaternion (x, y, z, w), which need not be normalised, in (-pi, pi].
 double YawFromQuaternion(double x, double y, double z, double w);

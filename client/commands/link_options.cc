@@ -44,17 +44,13 @@ absl::Status ApplyLinkOptions(const LinkOptions& o, double period_s, eval::LinkS
         "--link-delay-ms, --link-jitter-ms, --link-loss and --link-stream need a --link-mode "
         "(sync, predictive or auto)");
   }
-  sim::LinkConfig one_way;
-  one_way.delay_s = o.delay_ms / 1e3;
-  one_way.jitter_s = o.jitter_ms / 1e3;
-  if (absl::Status st = sim::ParseJitter(o.jitter, &one_way.jitter); !st.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("--link-jitter: ", st.message()));
+  absl::StatusOr<sim::LinkConfig> one_way = sim::LinkFromMilliseconds(
+      o.delay_ms, o.jitter_ms, o.jitter, o.loss, o.stream, o.retransmit_ms);
+  if (!one_way.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--link-jitter: ", one_way.status().message()));
   }
-  one_way.loss = o.loss;
-  one_way.in_order = o.stream;
-  one_way.retransmit_s = o.retransmit_ms / 1e3;
-  link->up = one_way;
-  link->down = one_way;
+  link->up = *one_way;
+  link->down = *one_way;
   link->deadline_fraction = o.deadline_fraction;
   link->horizon.horizon_steps = o.horizon_steps;
   link->horizon.max_in_flight = o.max_in_flight;

@@ -47,6 +47,19 @@ absl::Status LinkConfig::Validate() const {
   return absl::OkStatus();
 }
 
+absl::StatusOr<LinkConfig> LinkFromMilliseconds(double delay_ms, double jitter_ms,
+                                                absl::string_view jitter, double loss,
+                                                bool in_order, double retransmit_ms) {
+  LinkConfig c;
+  c.delay_s = delay_ms / 1e3;
+  c.jitter_s = jitter_ms / 1e3;
+  if (absl::Status st = ParseJitter(jitter, &c.jitter); !st.ok()) return st;
+  c.loss = loss;
+  c.in_order = in_order;
+  c.retransmit_s = retransmit_ms / 1e3;
+  return c;
+}
+
 LinkModel::LinkModel(const LinkConfig& config, uint64_t seed) : config_(config), rng_(seed) {}
 
 double LinkModel::Delay() {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "core/common/rng.h"
 
@@ -37,6 +38,13 @@ struct LinkConfig {
   absl::Status Validate() const;
   bool Ideal() const { return delay_s == 0.0 && jitter_s == 0.0 && loss == 0.0; }
 };
+
+// A link direction in the units of the --link-* flags (`mirage eval`, `mirage-bridge`):
+// milliseconds and a jitter name. Only the name is checked here (ParseJitter's error); the
+// values are LinkConfig::Validate's to judge.
+absl::StatusOr<LinkConfig> LinkFromMilliseconds(double delay_ms, double jitter_ms,
+                                                absl::string_view jitter, double loss,
+                                                bool in_order, double retransmit_ms);
 
 // A seeded link direction: the same seed and sends give the same arrivals on every machine.
 class LinkModel {

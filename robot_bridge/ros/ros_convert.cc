@@ -29,15 +29,8 @@ absl::Status OdometryFromMessage(const nav_msgs::Odometry& msg, geometry::Pose2*
   const geometry_msgs::Point& p = msg.pose.pose.position;
   const geometry_msgs::Quaternion& q = msg.pose.pose.orientation;
   const geometry_msgs::Twist& t = msg.twist.twist;
-  for (double v : {p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.angular.z}) {
-    if (!std::isfinite(v)) return absl::InvalidArgumentError("Odometry has non-finite values");
-  }
-  if (q.x == 0.0 && q.y == 0.0 && q.z == 0.0 && q.w == 0.0) {
-    return absl::InvalidArgumentError("Odometry orientation is a zero quaternion");
-  }
-  *pose = {p.x, p.y, YawFromQuaternion(q)};
-  *velocity = {t.linear.x, t.angular.z};
-  return absl::OkStatus();
+  return OdometryFromFields({p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.angular.z}, pose,
+                            velocity);
 }
 
 double YawFromQuaternion(const geometry_msgs::Quaternion& q) {

@@ -18,15 +18,8 @@ absl::Status OdometryFromMessage(const nav_msgs_msg_dds__Odometry_& msg, geometr
   const geometry_msgs_msg_dds__Point_& p = msg.pose.pose.position;
   const geometry_msgs_msg_dds__Quaternion_& q = msg.pose.pose.orientation;
   const geometry_msgs_msg_dds__Twist_& t = msg.twist.twist;
-  for (double v : {p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.angular.z}) {
-    if (!std::isfinite(v)) return absl::InvalidArgumentError("Odometry has non-finite values");
-  }
-  if (q.x == 0.0 && q.y == 0.0 && q.z == 0.0 && q.w == 0.0) {
-    return absl::InvalidArgumentError("Odometry orientation is a zero quaternion");
-  }
-  *pose = {p.x, p.y, YawFromQuaternion(q.x, q.y, q.z, q.w)};
-  *velocity = {t.linear.x, t.angular.z};
-  return absl::OkStatus();
+  return OdometryFromFields({p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.angular.z}, pose,
+                            velocity);
 }
 
 geometry_msgs_msg_dds__Twist_ TwistMessage(const robot::Twist& cmd) {

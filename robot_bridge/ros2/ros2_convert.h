@@ -19,8 +19,8 @@ namespace mirage::robot_bridge::ros2 {
 absl::Status ScanFromMessage(const sensor_msgs_msg_dds__LaserScan_& msg,
                              const geometry::Pose2& mount, planning::Scan* out);
 
-// The base's pose in the odometry frame and its velocity (linear.x, angular.z in the child
-// frame) of a nav_msgs/Odometry. InvalidArgument for non-finite values or a zero quaternion.
+// The base's pose in the odometry frame and its velocity of a nav_msgs/Odometry:
+// OdometryFromFields (robot_bridge/scan_convert.h) of its fields, with its errors.
 absl::Status OdometryFromMessage(const nav_msgs_msg_dds__Odometry_& msg, geometry::Pose2* pose,
                                  robot::Twist* velocity);
 

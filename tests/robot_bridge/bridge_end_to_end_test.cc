@@ -16,7 +16,6 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
 #include "core/eval/closed_loop.h"
 #include "core/planning/planner_factory.h"
 #include "core/sim/barn_world.h"
@@ -34,15 +33,7 @@ namespace {
 using robot_bridge::CycleReport;
 using robot_bridge::CycleState;
 
-std::string Shared() { return testing::BarnDir() + "/"; }
-
-sim::BarnWorld World(int index) {
-  absl::StatusOr<sim::BarnWorld> w =
-      sim::LoadBarnWorld(absl::StrFormat("%sworlds/world_%03d.txt", Shared(), index),
-                         Shared() + "containment_walls.txt");
-  EXPECT_TRUE(w.ok()) << w.status();
-  return w.ok() ? *std::move(w) : sim::BarnWorld{};
-}
+sim::BarnWorld World(int index) { return testing::LoadTestWorld(index); }
 
 class BridgeEndToEndTest : public ::testing::Test {
  protected:

@@ -16,7 +16,6 @@
 #include <string>
 #include <vector>
 
-#include "absl/strings/str_format.h"
 #include "core/sim/barn_world.h"
 #include "mirage/v1/planner_service.grpc.pb.h"
 #include "robot_bridge/async_planner.h"
@@ -33,13 +32,7 @@ namespace {
 using robot_bridge::CycleReport;
 using robot_bridge::CycleState;
 
-sim::BarnWorld World(int index) {
-  absl::StatusOr<sim::BarnWorld> w =
-      sim::LoadBarnWorld(absl::StrFormat("%s/worlds/world_%03d.txt", testing::BarnDir(), index),
-                         testing::BarnDir() + "/containment_walls.txt");
-  EXPECT_TRUE(w.ok()) << w.status();
-  return w.ok() ? *std::move(w) : sim::BarnWorld{};
-}
+sim::BarnWorld World(int index) { return testing::LoadTestWorld(index); }
 
 std::unique_ptr<robot_bridge::SimRobot> Robot(int world) {
   robot_bridge::SimRobotOptions options;

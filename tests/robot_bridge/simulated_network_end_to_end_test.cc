@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
 #include "core/eval/closed_loop.h"
 #include "core/planning/planner_factory.h"
 #include "core/sim/barn_world.h"
@@ -30,13 +29,7 @@ namespace {
 
 using robot_bridge::NetworkStats;
 
-sim::BarnWorld World(int index) {
-  absl::StatusOr<sim::BarnWorld> w =
-      sim::LoadBarnWorld(absl::StrFormat("%s/worlds/world_%03d.txt", testing::BarnDir(), index),
-                         testing::BarnDir() + "/containment_walls.txt");
-  EXPECT_TRUE(w.ok()) << w.status();
-  return w.ok() ? *std::move(w) : sim::BarnWorld{};
-}
+sim::BarnWorld World(int index) { return testing::LoadTestWorld(index); }
 
 struct Case {
   const char* name;
