@@ -37,6 +37,13 @@ mirage_library(robot_bridge_convert
     scan_convert.cc
   DEPS mirage::planner_api mirage::geometry absl::status absl::strings)
 
+# A simulated robot behind topics, without the topics: a BARN world stepped in real time with a
+# held command (mirage-ros-sim, mirage-ros2-sim and the tests' Fast DDS peer drive it).
+mirage_library(robot_bridge_realtime_sim
+  SOURCES
+    realtime_sim_loop.cc
+  DEPS mirage::sim mirage::sim_model absl::status absl::statusor Threads::Threads)
+
 # The ROS 1 robot backend and mirage-ros-sim, when ROS is found (MIRAGE_WITH_ROS).
 add_subdirectory(ros)
 # The ROS 2 robot backend on DDS, when Cyclone DDS is found (MIRAGE_WITH_ROS2).

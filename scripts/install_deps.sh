@@ -22,6 +22,9 @@ PACKAGES=(
   # ROS 2 on DDS: Cyclone DDS and its IDL compiler (idlc, only recommended by -dev) for the
   # bridge's ROS 2 backend (robot_bridge/ros2, docs/design/ros2_backend.md)
   cyclonedds-dev cyclonedds-tools
+  # and Fast DDS with its IDL generator (fastddsgen, Java) for the tests' ROS 2 peer on the other
+  # DDS implementation (tests/robot_bridge/ros2_peer)
+  libfastrtps-dev libfastcdr-dev fastddsgen
 )
 # The container test (tests/containers/containers_test.sh, docs/containers.md): podman and
 # compose, and debootstrap for the base image; yamllint for the manifests. Installed with their

@@ -251,6 +251,9 @@ if(TARGET mirage::robot_bridge_ros2)
   mirage_test(ros2_convert_test robot_bridge/ros2/ros2_convert_test.cc
               DEPS mirage::robot_bridge_ros2)
   mirage_test(ros2_cdr_test robot_bridge/ros2/ros2_cdr_test.cc DEPS mirage::robot_bridge_ros2)
+  # The robot's side on the other DDS implementation (Fast DDS, types from fastddsgen), when
+  # Fast DDS and fastddsgen are found.
+  add_subdirectory(robot_bridge/ros2_peer)
 endif()
 
 # The robot bridge, ROS (built when robot_bridge/ros is: MIRAGE_WITH_ROS): the message conversions,

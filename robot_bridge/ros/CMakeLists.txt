@@ -51,6 +51,6 @@ target_compile_definitions(mirage_robot_bridge_ros INTERFACE MIRAGE_HAVE_ROS=1)
 # The simulated robot on the ROS side: a BARN world in real time behind scan/odom/cmd_vel.
 # ros_sim_node.cc is the node (RosSimNode), mirage_ros_sim.cc its flags.
 add_executable(mirage-ros-sim mirage_ros_sim.cc ros_sim_node.cc)
-target_link_libraries(mirage-ros-sim PRIVATE mirage::robot_bridge_ros mirage::sim mirage::sim_model
-                                             CLI11::CLI11)
+target_link_libraries(mirage-ros-sim PRIVATE mirage::robot_bridge_ros
+                                             mirage::robot_bridge_realtime_sim CLI11::CLI11)
 mirage_set_warnings(mirage-ros-sim)

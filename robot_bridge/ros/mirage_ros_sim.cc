@@ -21,7 +21,7 @@
 #include <string>
 
 #include "CLI/CLI.hpp"
-#include "proto/convert/sim_model_flags.h"
+#include "robot_bridge/realtime_sim_flags.h"
 #include "robot_bridge/ros/ros_sim_node.h"
 
 namespace {
@@ -36,20 +36,9 @@ int Fail(const absl::Status& status) {
 }
 
 void AddFlags(CLI::App* app, robot_bridge::RosSimOptions* o) {
-  app->add_option("--world", o->world,
-                  "BARN world number (of data/barn, or $MIRAGE_BARN_DIR) or world file")
-      ->capture_default_str();
-  app->add_option("--walls", o->walls, "containment walls file (default: beside the worlds)");
-  app->add_option("--rate", o->rate_hz, "physics steps and sensor messages per second")
-      ->check(CLI::Range(1.0, 200.0))
-      ->capture_default_str();
+  robot_bridge::AddRealtimeSimFlags(app, &o->sim);
   app->add_flag("--publish-goal", o->publish_goal,
                 "publish the world's goal (latched) on move_base_simple/goal");
-  app->add_option("--cmd-timeout", o->cmd_timeout_s,
-                  "seconds a cmd_vel is held before the base stops on its own")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--seed", o->seed, "LiDAR noise seed")->capture_default_str();
   app->add_option("--master-timeout", o->master_timeout_s, "seconds to wait for the master")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -57,8 +46,6 @@ void AddFlags(CLI::App* app, robot_bridge::RosSimOptions* o) {
       ->capture_default_str();
   app->add_option("--base-frame", o->base_frame, "odometry child frame")->capture_default_str();
   app->add_option("--laser-frame", o->laser_frame, "frame of the scans")->capture_default_str();
-  app->add_option("--trajectory", o->trajectory_out, "write the run's trajectory CSV here");
-  mirage::proto_convert::AddSimModelOptions(app, &o->sim_model);
 }
 
 }  // namespace

@@ -4,13 +4,13 @@
 
 #include <geometry_msgs/PoseStamped.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <thread>
 #include <utility>
 
 #include "absl/strings/str_format.h"
-#include "core/sim/barn_paths.h"
 #include "robot_bridge/ros/ros_convert.h"
 
 namespace mirage::robot_bridge {
@@ -18,42 +18,28 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-Clock::duration Seconds(double s) {
-  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-}
-
 }  // namespace
 
-void RosSimNode::CommandInbox::OnTwist(const geometry_msgs::Twist::ConstPtr& msg) {
-  command = {msg->linear.x, msg->angular.z};
-  if (!std::isfinite(command.v) || !std::isfinite(command.w)) command = {};
-  received = Clock::now();
-  ++count;
+void RosSimNode::OnTwist(const geometry_msgs::Twist::ConstPtr& msg) {
+  loop_->OnCommand({msg->linear.x, msg->angular.z});
 }
 
-RosSimNode::RosSimNode(const RosSimOptions& options, sim::BarnWorld world,
-                       const sim::EpisodeConfig& config)
-    : options_(options), config_(config), episode_(std::move(world), config) {}
+RosSimNode::RosSimNode(const RosSimOptions& options, std::unique_ptr<RealtimeSimLoop> loop)
+    : options_(options), loop_(std::move(loop)) {}
 
 RosSimNode::~RosSimNode() = default;
 
 absl::StatusOr<std::unique_ptr<RosSimNode>> RosSimNode::Create(const RosSimOptions& options) {
-  absl::StatusOr<std::string> world_path = sim::ResolveBarnWorld(options.world);
-  if (!world_path.ok()) return world_path.status();
-  const std::string walls = options.walls.empty() ? sim::WallsBeside(*world_path) : options.walls;
-  absl::StatusOr<sim::BarnWorld> world = sim::LoadBarnWorld(*world_path, walls);
-  if (!world.ok()) return world.status();
-  sim::EpisodeConfig config;
-  config.control_period = 1.0 / options.rate_hz;
-  config.seed = options.seed;
-  if (absl::Status s = proto_convert::ApplySimModel(options.sim_model, &config); !s.ok()) return s;
-  if (absl::Status s = config.Validate(); !s.ok()) return s;
-  return std::unique_ptr<RosSimNode>(new RosSimNode(options, *std::move(world), config));
+  absl::StatusOr<std::unique_ptr<RealtimeSimLoop>> loop = RealtimeSimLoop::Create(options.sim);
+  if (!loop.ok()) return loop.status();
+  return std::unique_ptr<RosSimNode>(new RosSimNode(options, *std::move(loop)));
 }
 
 // Fails clearly instead of roscpp's "retrying" forever when there is no master.
 absl::Status RosSimNode::WaitForMaster() const {
-  const Clock::time_point deadline = Clock::now() + Seconds(options_.master_timeout_s);
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(options_.master_timeout_s));
   while (!ros::master::check()) {
     if (Clock::now() >= deadline || !ros::ok()) {
       return absl::UnavailableError(absl::StrFormat("no ROS master at %s answered within %g s",
@@ -81,14 +67,15 @@ void RosSimNode::PublishGoal() {
 absl::Status RosSimNode::Start() {
   if (absl::Status s = WaitForMaster(); !s.ok()) return s;
   nh_.emplace();
-  cmd_sub_ = nh_->subscribe("cmd_vel", 1, &CommandInbox::OnTwist, &inbox_,
+  cmd_sub_ = nh_->subscribe("cmd_vel", 1, &RosSimNode::OnTwist, this,
                             ros::TransportHints().tcpNoDelay());
   scan_pub_ = nh_->advertise<sensor_msgs::LaserScan>("scan", 1);
   odom_pub_ = nh_->advertise<nav_msgs::Odometry>("odom", 1);
   if (options_.publish_goal) PublishGoal();
   std::printf(
       "mirage-ros-sim: world %d at %g Hz, %s sim; publishing %s %s%s%s, listening on %s\n",
-      world().index, options_.rate_hz, proto_convert::DescribeSimModel(options_.sim_model).c_str(),
+      world().index, options_.sim.rate_hz,
+      proto_convert::DescribeSimModel(options_.sim.sim_model).c_str(),
       scan_pub_.getTopic().c_str(), odom_pub_.getTopic().c_str(), options_.publish_goal ? " " : "",
       options_.publish_goal ? goal_pub_.getTopic().c_str() : "", cmd_sub_.getTopic().c_str());
   std::fflush(stdout);
@@ -98,12 +85,12 @@ absl::Status RosSimNode::Start() {
   return absl::OkStatus();
 }
 
-void RosSimNode::PublishReadings() {
-  const sim::Observation& obs = episode_.Observe();
+void RosSimNode::PublishReadings(const sim::Observation& obs) {
+  const sim::EpisodeConfig& config = loop_->config();
   const ros::Time stamp = ros::Time::now();
   scan_.header.stamp = stamp;
-  ScanToMessage(config_.lidar, obs.ranges, &scan_);
-  scan_.scan_time = static_cast<float>(config_.control_period);
+  ScanToMessage(config.lidar, obs.ranges, &scan_);
+  scan_.scan_time = static_cast<float>(config.control_period);
   scan_pub_.publish(scan_);
   odom_.header.stamp = stamp;
   odom_.pose.pose.position.x = obs.pose.x;
@@ -115,56 +102,11 @@ void RosSimNode::PublishReadings() {
 }
 
 absl::Status RosSimNode::Run() {
-  const Clock::duration period = Seconds(config_.control_period);
-  const Clock::duration cmd_timeout = Seconds(options_.cmd_timeout_s);
-  bool started = false;
-  long overruns = 0;
-  Clock::time_point next = Clock::now();
-  while (ros::ok()) {
-    ros::spinOnce();
-    if (!started && inbox_.count > 0) started = true;
-    if (started) {
-      const bool fresh = Clock::now() - inbox_.received <= cmd_timeout;
-      episode_.Step(fresh ? inbox_.command : robot::Twist{});
-      if (episode_.done()) break;
-    }
-    PublishReadings();
-    next += period;
-    const Clock::time_point now = Clock::now();
-    if (now > next + period) {  // more than a period late: skip ahead instead of rushing
-      ++overruns;
-      next = now;
-    }
-    std::this_thread::sleep_until(next);
-  }
-  return Report(overruns);
+  loop_->Run([] { return ros::ok(); }, [] { ros::spinOnce(); },
+             [this](const sim::Observation& obs) { PublishReadings(obs); });
+  return loop_->Report("mirage-ros-sim");
 }
 
 void RosSimNode::Stop() { ros::requestShutdown(); }
-
-absl::Status RosSimNode::Report(long overruns) {
-  const sim::EpisodeResult& r = episode_.result();
-  const int index = world().index;
-  if (!episode_.done()) {
-    std::printf("mirage-ros-sim: world %d: stopped before the end (t %.2f s, %ld commands)\n",
-                index, episode_.t(), inbox_.count);
-    exit_code_ = 4;
-    return absl::OkStatus();
-  }
-  const char* outcome = r.success ? "reached the goal" : r.collision ? "collided" : "timed out";
-  std::printf(
-      "mirage-ros-sim: world %d: %s in %.2f s (BARN time), score %.4f (4-8 clip: %.4f); "
-      "%d steps, %ld commands, %ld overruns\n",
-      index, outcome, r.time, r.score, r.score_4_8, r.steps, inbox_.count, overruns);
-  if (!options_.trajectory_out.empty()) {
-    if (absl::Status s = sim::WriteTrajectoryCsv(options_.trajectory_out, r.trajectory); !s.ok()) {
-      return s;
-    }
-    std::printf("  trajectory: %s\n", options_.trajectory_out.c_str());
-  }
-  std::fflush(stdout);
-  exit_code_ = r.success ? 0 : r.collision ? 2 : 3;
-  return absl::OkStatus();
-}
 
 }  // namespace mirage::robot_bridge

@@ -7,39 +7,28 @@
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/LaserScan.h>
 
-#include <chrono>
-#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "core/robot/unicycle.h"
-#include "core/sim/barn_world.h"
-#include "core/sim/episode.h"
-#include "proto/convert/sim_model.h"
+#include "robot_bridge/realtime_sim_loop.h"
 
 namespace mirage::robot_bridge {
 
 // How mirage-ros-sim runs (its flags).
 struct RosSimOptions {
-  std::string world = "1";     // a BARN world number (of data/barn, or $MIRAGE_BARN_DIR) or file
-  std::string walls;           // empty: beside the world's folder
-  double rate_hz = 20.0;       // physics steps and sensor messages per second
-  bool publish_goal = false;   // the world's goal, latched, on move_base_simple/goal
-  double cmd_timeout_s = 0.5;  // a cmd_vel is held this long, then the base stops on its own
-  uint64_t seed = 1;           // LiDAR noise
+  RealtimeSimOptions sim;     // the world, rate, command timeout, seed, trajectory, model
+  bool publish_goal = false;  // the world's goal, latched, on move_base_simple/goal
   double master_timeout_s = 10.0;
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
   std::string laser_frame = "laser";
-  std::string trajectory_out;  // the run's trajectory CSV, when not empty
-  proto_convert::SimModelOptions sim_model;
 };
 
-// A simulated robot on the ROS side (mirage-ros-sim): a sim::Episode on a BARN world stepped
-// in real time behind scan / odom / cmd_vel, as a robot's drivers would be. Lifecycle:
+// A simulated robot on the ROS side (mirage-ros-sim): a RealtimeSimLoop (a BARN world stepped
+// in real time) behind scan / odom / cmd_vel, as a robot's drivers would be. Lifecycle:
 //   Create  loads the world and checks the options; no ROS call.
 //   Start   waits for the master (master_timeout_s), advertises and subscribes, publishes the
 //           goal when asked, and prints the banner.
@@ -61,38 +50,26 @@ class RosSimNode {
   static void Stop();
 
   // After Run: 0 reached the goal, 2 collided, 3 timed out, 4 stopped before the end.
-  int exit_code() const { return exit_code_; }
+  int exit_code() const { return loop_->exit_code(); }
 
  private:
-  // The newest cmd_vel and when it came (steady clock).
-  struct CommandInbox {
-    void OnTwist(const geometry_msgs::Twist::ConstPtr& msg);
-    robot::Twist command;
-    std::chrono::steady_clock::time_point received;
-    long count = 0;
-  };
+  RosSimNode(const RosSimOptions& options, std::unique_ptr<RealtimeSimLoop> loop);
 
-  RosSimNode(const RosSimOptions& options, sim::BarnWorld world, const sim::EpisodeConfig& config);
+  const sim::BarnWorld& world() const { return loop_->world(); }
 
-  const sim::BarnWorld& world() const { return episode_.world(); }
-
+  void OnTwist(const geometry_msgs::Twist::ConstPtr& msg);
   absl::Status WaitForMaster() const;
   void PublishGoal();
   // One period's messages: the episode's current observation as scan and odometry.
-  void PublishReadings();
-  // After the loop: the outcome line and the trajectory file.
-  absl::Status Report(long overruns);
+  void PublishReadings(const sim::Observation& obs);
 
   RosSimOptions options_;
-  sim::EpisodeConfig config_;
-  sim::Episode episode_;
-  CommandInbox inbox_;
+  std::unique_ptr<RealtimeSimLoop> loop_;
   std::optional<ros::NodeHandle> nh_;  // made by Start, after the master answered
   ros::Subscriber cmd_sub_;
   ros::Publisher scan_pub_, odom_pub_, goal_pub_;
   sensor_msgs::LaserScan scan_;
   nav_msgs::Odometry odom_;
-  int exit_code_ = 0;
 };
 
 }  // namespace mirage::robot_bridge

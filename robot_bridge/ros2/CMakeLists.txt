@@ -49,9 +49,21 @@ set_target_properties(mirage_ros2_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ROS 2's naming (topic names on the wire, namespaces, the domain) and its messages <-> the
 # core's types.
+# The Ros2Robot backend and the participant with ROS 2's QoS (dds_participant). Users get
+# MIRAGE_HAVE_ROS2 defined.
 mirage_library(robot_bridge_ros2
   SOURCES
+    dds_participant.cc
     ros2_convert.cc
     ros2_names.cc
-  DEPS mirage::ros2_msgs mirage::robot_bridge_convert mirage::common absl::status absl::statusor
-       absl::strings)
+    ros2_robot.cc
+  DEPS mirage::ros2_msgs mirage::robot_bridge_convert mirage::planner_api mirage::logging
+       mirage::common absl::status absl::statusor absl::strings Threads::Threads)
+target_compile_definitions(mirage_robot_bridge_ros2 INTERFACE MIRAGE_HAVE_ROS2=1)
+
+# The simulated robot on ROS 2 topics: a BARN world in real time behind scan/odom/cmd_vel.
+# ros2_sim_node.cc is the node (Ros2SimNode), mirage_ros2_sim.cc its flags.
+add_executable(mirage-ros2-sim mirage_ros2_sim.cc ros2_sim_node.cc)
+target_link_libraries(mirage-ros2-sim PRIVATE mirage::robot_bridge_ros2
+                                              mirage::robot_bridge_realtime_sim CLI11::CLI11)
+mirage_set_warnings(mirage-ros2-sim)

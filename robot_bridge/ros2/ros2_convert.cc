@@ -1,6 +1,8 @@
 #include "robot_bridge/ros2/ros2_convert.h"
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 
 #include "robot_bridge/scan_convert.h"
 
@@ -20,6 +22,31 @@ absl::Status OdometryFromMessage(const nav_msgs_msg_dds__Odometry_& msg, geometr
   const geometry_msgs_msg_dds__Twist_& t = msg.twist.twist;
   return OdometryFromFields({p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.angular.z}, pose,
                             velocity);
+}
+
+void ScanToMessage(const geometry::LidarSpec& spec, const std::vector<float>& ranges,
+                   sensor_msgs_msg_dds__LaserScan_* msg) {
+  msg->angle_min = static_cast<float>(spec.angle_min);
+  msg->angle_max = static_cast<float>(spec.AngleMax());
+  msg->angle_increment = static_cast<float>(spec.angle_increment);
+  msg->time_increment = 0.0f;
+  msg->scan_time = 0.0f;
+  msg->range_min = static_cast<float>(spec.range_min);
+  msg->range_max = static_cast<float>(spec.range_max);
+  msg->ranges._maximum = msg->ranges._length = static_cast<uint32_t>(ranges.size());
+  msg->ranges._buffer = const_cast<float*>(ranges.data());
+  msg->ranges._release = false;
+  msg->intensities = {};
+}
+
+builtin_interfaces_msg_dds__Time_ StampNow() {
+  const int64_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count();
+  builtin_interfaces_msg_dds__Time_ t{};
+  t.sec = static_cast<int32_t>(ns / 1000000000);
+  t.nanosec = static_cast<uint32_t>(ns % 1000000000);
+  return t;
 }
 
 geometry_msgs_msg_dds__Twist_ TwistMessage(const robot::Twist& cmd) {

@@ -1,0 +1,154 @@
+#include "robot_bridge/ros2/ros2_sim_node.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "robot_bridge/ros2/ros2_convert.h"
+#include "robot_bridge/ros2/ros2_names.h"
+
+namespace mirage::robot_bridge {
+namespace {
+
+using ros2::EndpointQos;
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "Stop() is called from a signal handler");
+
+}  // namespace
+
+Ros2SimNode::Ros2SimNode(const Ros2SimOptions& options, uint32_t domain,
+                         std::unique_ptr<RealtimeSimLoop> loop)
+    : options_(options), domain_(domain), loop_(std::move(loop)) {}
+
+Ros2SimNode::~Ros2SimNode() = default;
+
+absl::StatusOr<std::unique_ptr<Ros2SimNode>> Ros2SimNode::Create(const Ros2SimOptions& options) {
+  absl::StatusOr<uint32_t> domain = ros2::DomainId(options.domain_id, std::getenv("ROS_DOMAIN_ID"));
+  if (!domain.ok()) return domain.status();
+  std::unique_ptr<Ros2SimNode> node;
+  absl::StatusOr<std::unique_ptr<RealtimeSimLoop>> loop = RealtimeSimLoop::Create(options.sim);
+  if (!loop.ok()) return loop.status();
+  node.reset(new Ros2SimNode(options, *domain, *std::move(loop)));
+  for (const auto& [name, out] : {std::pair<const char*, std::string*>{"scan", &node->names_.scan},
+                                  {"odom", &node->names_.odom},
+                                  {"cmd_vel", &node->names_.cmd_vel},
+                                  {"goal_pose", &node->names_.goal}}) {
+    absl::StatusOr<std::string> n = ros2::DdsTopicName(name, options.ns);
+    if (!n.ok()) return absl::InvalidArgumentError(absl::StrCat("--namespace: ", n.status().message()));
+    *out = *n;
+  }
+  return node;
+}
+
+absl::Status Ros2SimNode::CreateEndpoints() {
+  ros2::DdsParticipant& p = *participant_;
+  absl::StatusOr<dds_entity_t> scan_t = p.Topic(&sensor_msgs_msg_dds__LaserScan__desc, names_.scan);
+  absl::StatusOr<dds_entity_t> odom_t = p.Topic(&nav_msgs_msg_dds__Odometry__desc, names_.odom);
+  absl::StatusOr<dds_entity_t> cmd_t =
+      p.Topic(options_.cmd_vel_stamped ? &geometry_msgs_msg_dds__TwistStamped__desc
+                                       : &geometry_msgs_msg_dds__Twist__desc,
+              names_.cmd_vel);
+  for (const auto* t : {&scan_t, &odom_t, &cmd_t}) {
+    if (!t->ok()) return t->status();
+  }
+  absl::StatusOr<dds_entity_t> scan_w = p.Writer(
+      *scan_t, options_.reliable_scan ? EndpointQos::Reliable(10) : EndpointQos::SensorData(5));
+  absl::StatusOr<dds_entity_t> odom_w = p.Writer(*odom_t, EndpointQos::Reliable(10));
+  absl::StatusOr<dds_entity_t> cmd_r = p.Reader(*cmd_t, EndpointQos::Reliable(10));
+  for (const auto* e : {&scan_w, &odom_w, &cmd_r}) {
+    if (!e->ok()) return e->status();
+  }
+  scan_writer_ = *scan_w;
+  odom_writer_ = *odom_w;
+  cmd_reader_ = *cmd_r;
+  if (options_.publish_goal) {
+    absl::StatusOr<dds_entity_t> goal_t =
+        p.Topic(&geometry_msgs_msg_dds__PoseStamped__desc, names_.goal);
+    if (!goal_t.ok()) return goal_t.status();
+    absl::StatusOr<dds_entity_t> goal_w = p.Writer(*goal_t, EndpointQos::Latched());
+    if (!goal_w.ok()) return goal_w.status();
+    goal_writer_ = *goal_w;
+  }
+  return absl::OkStatus();
+}
+
+void Ros2SimNode::PublishGoal() {
+  const sim::BarnWorld& w = loop_->world();
+  geometry_msgs_msg_dds__PoseStamped_ goal{};
+  goal.header.stamp = ros2::StampNow();
+  goal.header.frame_id = const_cast<char*>(options_.odom_frame.c_str());
+  goal.pose.position.x = w.goal.x;
+  goal.pose.position.y = w.goal.y;
+  goal.pose.orientation =
+      ros2::QuaternionFromYaw(std::atan2(w.goal.y - w.start.y, w.goal.x - w.start.x));
+  dds_write(goal_writer_, &goal);
+}
+
+absl::Status Ros2SimNode::Start() {
+  absl::StatusOr<ros2::DdsParticipant> p = ros2::DdsParticipant::Create(domain_);
+  if (!p.ok()) return p.status();
+  participant_.emplace(*std::move(p));
+  if (absl::Status s = CreateEndpoints(); !s.ok()) return s;
+  if (options_.publish_goal) PublishGoal();
+  std::printf("mirage-ros2-sim: world %d at %g Hz, %s sim, domain %u; publishing %s %s%s%s, "
+              "listening on %s (%s)\n",
+              loop_->world().index, options_.sim.rate_hz,
+              proto_convert::DescribeSimModel(options_.sim.sim_model).c_str(), domain_,
+              names_.scan.c_str(), names_.odom.c_str(), options_.publish_goal ? " " : "",
+              options_.publish_goal ? names_.goal.c_str() : "", names_.cmd_vel.c_str(),
+              options_.cmd_vel_stamped ? "TwistStamped" : "Twist");
+  std::fflush(stdout);
+  return absl::OkStatus();
+}
+
+void Ros2SimNode::TakeCommands() {
+  while (true) {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    const dds_return_t n = dds_take(cmd_reader_, samples, info, 1, 1);
+    if (n <= 0) return;
+    if (info[0].valid_data) {
+      const geometry_msgs_msg_dds__Twist_& t =
+          options_.cmd_vel_stamped
+              ? static_cast<const geometry_msgs_msg_dds__TwistStamped_*>(samples[0])->twist
+              : *static_cast<const geometry_msgs_msg_dds__Twist_*>(samples[0]);
+      loop_->OnCommand({t.linear.x, t.angular.z});
+    }
+    dds_return_loan(cmd_reader_, samples, n);
+  }
+}
+
+void Ros2SimNode::PublishReadings(const sim::Observation& obs) {
+  const sim::EpisodeConfig& config = loop_->config();
+  const builtin_interfaces_msg_dds__Time_ stamp = ros2::StampNow();
+  sensor_msgs_msg_dds__LaserScan_ scan{};
+  scan.header.stamp = stamp;
+  scan.header.frame_id = const_cast<char*>(options_.laser_frame.c_str());
+  ros2::ScanToMessage(config.lidar, obs.ranges, &scan);  // dds_write copies
+  scan.scan_time = static_cast<float>(config.control_period);
+  dds_write(scan_writer_, &scan);
+  nav_msgs_msg_dds__Odometry_ odom{};
+  odom.header.stamp = stamp;
+  odom.header.frame_id = const_cast<char*>(options_.odom_frame.c_str());
+  odom.child_frame_id = const_cast<char*>(options_.base_frame.c_str());
+  odom.pose.pose.position.x = obs.pose.x;
+  odom.pose.pose.position.y = obs.pose.y;
+  odom.pose.pose.orientation = ros2::QuaternionFromYaw(obs.pose.yaw);
+  odom.twist.twist.linear.x = obs.velocity.v;
+  odom.twist.twist.angular.z = obs.velocity.w;
+  dds_write(odom_writer_, &odom);
+}
+
+absl::Status Ros2SimNode::Run() {
+  loop_->Run([] { return !g_stop.load(); }, [this] { TakeCommands(); },
+             [this](const sim::Observation& obs) { PublishReadings(obs); });
+  return loop_->Report("mirage-ros2-sim");
+}
+
+void Ros2SimNode::Stop() { g_stop = true; }
+
+}  // namespace mirage::robot_bridge
