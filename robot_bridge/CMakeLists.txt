@@ -49,7 +49,7 @@ add_subdirectory(ros)
 # The ROS 2 robot backend on DDS, when Cyclone DDS is found (MIRAGE_WITH_ROS2).
 add_subdirectory(ros2)
 
-# mirage-bridge: the simulated robot always, ROS 1 when it was built. bridge_app.cc is the
+# mirage-bridge: the simulated robot always, ROS 1 and ROS 2 when they were built. bridge_app.cc is the
 # process (BridgeApp), bridge_main.cc its flags. The robot's binary draws no pictures (no Cairo):
 # `mirage render --trajectory` draws a run from its trajectory file.
 add_executable(mirage-bridge bridge_main.cc bridge_app.cc)
@@ -57,5 +57,8 @@ target_link_libraries(mirage-bridge PRIVATE mirage::robot_bridge_core mirage::ro
                                             mirage::robot_bridge_sim CLI11::CLI11)
 if(TARGET mirage_robot_bridge_ros)
   target_link_libraries(mirage-bridge PRIVATE mirage::robot_bridge_ros)
+endif()
+if(TARGET mirage_robot_bridge_ros2)
+  target_link_libraries(mirage-bridge PRIVATE mirage::robot_bridge_ros2)
 endif()
 mirage_set_warnings(mirage-bridge)

@@ -15,24 +15,51 @@
 #ifdef MIRAGE_HAVE_ROS
 #include "robot_bridge/ros/ros_robot.h"
 #endif
+#ifdef MIRAGE_HAVE_ROS2
+#include "robot_bridge/ros2/ros2_robot.h"
+#endif
 
 namespace mirage::robot_bridge {
 namespace {
 
 // The robots this build drives, for the error that names an unknown one.
 constexpr const char* kBuiltInRobots =
+    "sim"
 #ifdef MIRAGE_HAVE_ROS
-    "sim, ros";
-#else
-    "sim";
+    ", ros"
 #endif
+#ifdef MIRAGE_HAVE_ROS2
+    ", ros2"
+#endif
+    ;
 
 bool RobotIsBuiltIn(const std::string& robot) {
 #ifdef MIRAGE_HAVE_ROS
   if (robot == "ros") return true;
 #endif
+#ifdef MIRAGE_HAVE_ROS2
+  if (robot == "ros2") return true;
+#endif
   return robot == "sim";
 }
+
+#ifdef MIRAGE_HAVE_ROS2
+Ros2RobotOptions Ros2Options(const BridgeSettings::Ros2& r) {
+  Ros2RobotOptions o;
+  o.ns = r.ns;
+  o.scan_topic = r.scan_topic;
+  o.odom_topic = r.odom_topic;
+  o.goal_topic = r.goal_topic;
+  o.cmd_vel_topic = r.cmd_vel_topic;
+  o.goal_reached_topic = r.goal_reached_topic;
+  o.cmd_vel_stamped = r.cmd_vel_stamped;
+  o.cmd_vel_frame = r.cmd_vel_frame;
+  o.odom_frame = r.odom_frame;
+  o.laser_mount = r.laser_mount;
+  o.domain_id = r.domain_id;
+  return o;
+}
+#endif
 
 // The flags over the config's values: each flag that was given replaces its field.
 void ApplyFlags(const BridgeAppOptions& o, BridgeSettings* s) {
@@ -97,6 +124,12 @@ absl::StatusOr<std::unique_ptr<BridgeApp>> BridgeApp::Create(const BridgeAppOpti
       !l.ok()) {
     return l;
   }
+#ifdef MIRAGE_HAVE_ROS2
+  // The names are checked here, with the other settings, before anything is started.
+  if (options.robot == "ros2") {
+    if (absl::Status r = Ros2Options(s->ros2).Validate(); !r.ok()) return r;
+  }
+#endif
   std::unique_ptr<BridgeApp> app(new BridgeApp(*std::move(s), options));
   if (options.robot == "sim") {
     if (absl::Status st = app->PrepareSim(); !st.ok()) return st;
@@ -191,10 +224,25 @@ absl::Status BridgeApp::ConnectRos() {
 #endif
 }
 
+absl::Status BridgeApp::ConnectRos2() {
+#ifdef MIRAGE_HAVE_ROS2
+  absl::StatusOr<std::unique_ptr<Ros2Robot>> robot = Ros2Robot::Create(Ros2Options(settings_.ros2));
+  if (!robot.ok()) return robot.status();
+  ros_robot_ = *std::move(robot);
+  robot_ = ros_robot_.get();
+  return absl::OkStatus();
+#else
+  return absl::FailedPreconditionError("this build has no ROS 2 backend");
+#endif
+}
+
 absl::Status BridgeApp::Start() {
   WaitForServers();
   if (options_.robot == "ros") {
     if (absl::Status st = ConnectRos(); !st.ok()) return st;
+  }
+  if (options_.robot == "ros2") {
+    if (absl::Status st = ConnectRos2(); !st.ok()) return st;
   }
   loop_ = std::make_unique<ControlLoop>(settings_.loop, robot_, link_.get(), async_.get(),
                                         network_.get());
@@ -214,7 +262,8 @@ absl::Status BridgeApp::Run() {
                    {"network", network_ != nullptr ? DescribeNetwork(settings_.sim.network)
                                                    : std::string("none")}});
   } else {
-    logging::Info("driving the ROS robot", {{"policy", settings_.loop.policy}});
+    logging::Info("driving the robot",
+                  {{"robot", robot_->Name()}, {"policy", settings_.loop.policy}});
   }
   if (absl::Status st = loop_->Run(stop_); !st.ok()) return st;
   exit_code_ = 0;

@@ -22,8 +22,10 @@ namespace mirage::robot_bridge {
 // What `mirage-bridge` is started with: the config file and the flags that override it. An
 // empty string (or false) leaves the config's value.
 struct BridgeAppOptions {
-  std::string config_path;    // mirage.config.v1.BridgeConfig; empty: the defaults
-  std::string robot = "sim";  // "sim" (the built-in simulator) or "ros" (when built)
+  std::string config_path;  // mirage.config.v1.BridgeConfig; empty: the defaults
+  // "sim" (the built-in simulator), "ros" (ROS 1) or "ros2" (ROS 2 on DDS), the last two when
+  // built.
+  std::string robot = "sim";
   std::string world;
   std::string policy;
   std::vector<std::string> servers;
@@ -47,13 +49,14 @@ struct BridgeAppOptions {
   } network;
 };
 
-// The bridge process: a robot (the simulated one or ROS 1 topics), the link to the planning
+// The bridge process: a robot (the simulated one, ROS 1 or ROS 2 topics), the link to the planning
 // servers and the control loop between them. Lifecycle:
 //   Create  loads the config, applies the flags and checks everything that can be checked
 //           without a server: the settings, the logging, the server addresses, the robot kind
 //           and, for the simulator, the world, walls and robot model (the world is loaded).
 //   Start   connects to the servers (waiting up to connect_timeout_s; unreachable servers are
-//           the loop's to handle) and, for ROS, to the master; then builds the control loop.
+//           the loop's to handle) and, for ROS, to the master (ROS 2: joins the DDS domain);
+//           then builds the control loop.
 //   Run     drives until the robot finishes or Stop(); for the simulator prints the outcome and
 //           writes the trajectory.
 // Stop may be called from any thread at any time (a signal thread): Run returns soon after,
@@ -84,6 +87,7 @@ class BridgeApp {
   absl::Status PrepareSim();
   void WaitForServers();
   absl::Status ConnectRos();
+  absl::Status ConnectRos2();
   // After the simulated run: the outcome lines, the trajectory file.
   absl::Status ReportSim();
 
@@ -93,7 +97,7 @@ class BridgeApp {
   std::unique_ptr<AsyncPlanner> async_;        // the new link's requests (not with sync)
   std::unique_ptr<SimulatedNetwork> network_;  // the simulated robot's, in simulation time
   std::unique_ptr<SimRobot> sim_robot_;        // --robot sim
-  std::unique_ptr<RobotBackend> ros_robot_;    // --robot ros
+  std::unique_ptr<RobotBackend> ros_robot_;    // --robot ros or ros2
   RobotBackend* robot_ = nullptr;              // the one of the two in use
   std::string world_path_;                     // simulator: the resolved world file
   std::unique_ptr<ControlLoop> loop_;          // built by Start

@@ -60,6 +60,19 @@ absl::Status BridgeSettings::Validate() const {
                                    &ros.cmd_vel_topic, &ros.goal_reached_topic}) {
     if (topic->empty()) return absl::InvalidArgumentError("ros: a topic name is empty");
   }
+  if (!std::isfinite(ros2.laser_mount.x) || !std::isfinite(ros2.laser_mount.y) ||
+      !std::isfinite(ros2.laser_mount.yaw)) {
+    return absl::InvalidArgumentError("ros2: the laser mount must be finite");
+  }
+  for (const std::string* topic : {&ros2.ns, &ros2.scan_topic, &ros2.odom_topic, &ros2.goal_topic,
+                                   &ros2.cmd_vel_topic, &ros2.goal_reached_topic}) {
+    if (topic->empty())
+      return absl::InvalidArgumentError("ros2: a topic name or namespace is empty");
+  }
+  if (ros2.domain_id < -1 || ros2.domain_id > 232) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "ros2.domain_id must be in [0, 232], or -1 for $ROS_DOMAIN_ID (got ", ros2.domain_id, ")"));
+  }
   if (!logging::IsLevelName(log_level)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "log.level '", log_level, "' is not one of trace, debug, info, warn, error, off"));
@@ -135,6 +148,21 @@ absl::StatusOr<BridgeSettings> ParseBridgeConfig(absl::string_view text, absl::s
   MIRAGE_APPLY(r, laser_x, c.ros.laser_mount.x);
   MIRAGE_APPLY(r, laser_y, c.ros.laser_mount.y);
   MIRAGE_APPLY(r, laser_yaw, c.ros.laser_mount.yaw);
+
+  const pb::Ros2RobotConfig& r2 = m.ros2();
+  MIRAGE_APPLY(r2, namespace_, c.ros2.ns);
+  MIRAGE_APPLY(r2, scan_topic, c.ros2.scan_topic);
+  MIRAGE_APPLY(r2, odom_topic, c.ros2.odom_topic);
+  MIRAGE_APPLY(r2, goal_topic, c.ros2.goal_topic);
+  MIRAGE_APPLY(r2, cmd_vel_topic, c.ros2.cmd_vel_topic);
+  MIRAGE_APPLY(r2, goal_reached_topic, c.ros2.goal_reached_topic);
+  MIRAGE_APPLY(r2, cmd_vel_stamped, c.ros2.cmd_vel_stamped);
+  MIRAGE_APPLY(r2, cmd_vel_frame, c.ros2.cmd_vel_frame);
+  MIRAGE_APPLY(r2, odom_frame, c.ros2.odom_frame);
+  MIRAGE_APPLY(r2, laser_x, c.ros2.laser_mount.x);
+  MIRAGE_APPLY(r2, laser_y, c.ros2.laser_mount.y);
+  MIRAGE_APPLY(r2, laser_yaw, c.ros2.laser_mount.yaw);
+  MIRAGE_APPLY(r2, domain_id, c.ros2.domain_id);
 
   MIRAGE_APPLY(m.log(), level, c.log_level);
   c.log_json = m.log().format() == pb::LogConfig::FORMAT_JSON;

@@ -45,6 +45,21 @@ struct BridgeSettings {
     geometry::Pose2 laser_mount;
   } ros;
 
+  // The ROS 2 robot (Ros2RobotOptions, robot_bridge/ros2/ros2_robot.h, checks the names).
+  struct Ros2 {
+    std::string ns = "/";
+    std::string scan_topic = "scan";
+    std::string odom_topic = "odom";
+    std::string goal_topic = "goal_pose";
+    std::string cmd_vel_topic = "cmd_vel";
+    std::string goal_reached_topic = "goal_reached";
+    bool cmd_vel_stamped = false;
+    std::string cmd_vel_frame = "base_link";
+    std::string odom_frame = "odom";
+    geometry::Pose2 laser_mount;
+    int domain_id = -1;  // -1: $ROS_DOMAIN_ID, else 0
+  } ros2;
+
   std::string log_level = "info";
   bool log_json = false;
 

@@ -1,4 +1,4 @@
-// `mirage-bridge`: drives a robot (the built-in simulator by default, or ROS 1 topics) with
+// `mirage-bridge`: drives a robot (the built-in simulator by default, ROS 1 or ROS 2 topics) with
 // commands from one or more planning servers. Parses the flags and runs a BridgeApp.
 #include <pthread.h>
 #include <signal.h>
@@ -27,7 +27,9 @@ void AddFlags(CLI::App* app, robot_bridge::BridgeAppOptions* o) {
   app->add_option("--config", o->config_path,
                   "Bridge config (mirage.config.v1.BridgeConfig; see config/bridge.textproto)")
       ->check(CLI::ExistingFile);
-  app->add_option("--robot", o->robot, "sim (the built-in simulator) or ros (ROS 1 topics)")
+  app->add_option("--robot", o->robot,
+                  "sim (the built-in simulator), ros (ROS 1 topics) or ros2 (ROS 2 topics on DDS;\n"
+                  "the domain from ros2.domain_id, else $ROS_DOMAIN_ID)")
       ->capture_default_str();
   app->add_option(
       "--world", o->world,

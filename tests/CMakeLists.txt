@@ -251,9 +251,21 @@ if(TARGET mirage::robot_bridge_ros2)
   mirage_test(ros2_convert_test robot_bridge/ros2/ros2_convert_test.cc
               DEPS mirage::robot_bridge_ros2)
   mirage_test(ros2_cdr_test robot_bridge/ros2/ros2_cdr_test.cc DEPS mirage::robot_bridge_ros2)
+  mirage_test(ros2_robot_test robot_bridge/ros2/ros2_robot_test.cc DEPS mirage::robot_bridge_ros2)
   # The robot's side on the other DDS implementation (Fast DDS, types from fastddsgen), when
   # Fast DDS and fastddsgen are found.
   add_subdirectory(robot_bridge/ros2_peer)
+  # The whole loop across implementations: mirage-server, mirage-bridge --robot ros2 (Cyclone)
+  # and the Fast DDS peer (or mirage-ros2-sim) on the robot's side; faults; domain 90.
+  if(TARGET ros2_fastdds_peer)
+    add_test(NAME ros2_bridge
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_bridge/ros2_bridge_test.sh
+                     $<TARGET_FILE:mirage-bridge> $<TARGET_FILE:mirage-ros2-sim>
+                     $<TARGET_FILE:ros2_fastdds_peer> $<TARGET_FILE:mirage-server>
+                     ${PROJECT_SOURCE_DIR}/models ${PROJECT_SOURCE_DIR}/data/barn
+                     ${PROJECT_SOURCE_DIR} 90)
+    set_tests_properties(ros2_bridge PROPERTIES TIMEOUT 240)
+  endif()
 endif()
 
 # The robot bridge, ROS (built when robot_bridge/ros is: MIRAGE_WITH_ROS): the message conversions,

@@ -67,16 +67,16 @@ void RosSimNode::PublishGoal() {
 absl::Status RosSimNode::Start() {
   if (absl::Status s = WaitForMaster(); !s.ok()) return s;
   nh_.emplace();
-  cmd_sub_ = nh_->subscribe("cmd_vel", 1, &RosSimNode::OnTwist, this,
-                            ros::TransportHints().tcpNoDelay());
+  cmd_sub_ =
+      nh_->subscribe("cmd_vel", 1, &RosSimNode::OnTwist, this, ros::TransportHints().tcpNoDelay());
   scan_pub_ = nh_->advertise<sensor_msgs::LaserScan>("scan", 1);
   odom_pub_ = nh_->advertise<nav_msgs::Odometry>("odom", 1);
   if (options_.publish_goal) PublishGoal();
   std::printf(
       "mirage-ros-sim: world %d at %g Hz, %s sim; publishing %s %s%s%s, listening on %s\n",
       world().index, options_.sim.rate_hz,
-      proto_convert::DescribeSimModel(options_.sim.sim_model).c_str(),
-      scan_pub_.getTopic().c_str(), odom_pub_.getTopic().c_str(), options_.publish_goal ? " " : "",
+      proto_convert::DescribeSimModel(options_.sim.sim_model).c_str(), scan_pub_.getTopic().c_str(),
+      odom_pub_.getTopic().c_str(), options_.publish_goal ? " " : "",
       options_.publish_goal ? goal_pub_.getTopic().c_str() : "", cmd_sub_.getTopic().c_str());
   std::fflush(stdout);
   scan_.header.frame_id = options_.laser_frame;

@@ -24,10 +24,10 @@ using Clock = std::chrono::steady_clock;
 using ros2::DdsParticipant;
 using ros2::EndpointQos;
 
-constexpr size_t kRecentGoals = 8;     // goals ReportGoalReached can still name
+constexpr size_t kRecentGoals = 8;      // goals ReportGoalReached can still name
 constexpr size_t kRecentGoalKeys = 16;  // (writer, source time) of goals seen, to drop repeats
-constexpr double kWarnEvery = 5.0;     // seconds between warnings of one kind
-constexpr double kWaitSlice = 0.02;    // WaitUntil checks for a stop this often (seconds)
+constexpr double kWarnEvery = 5.0;      // seconds between warnings of one kind
+constexpr double kWaitSlice = 0.02;     // WaitUntil checks for a stop this often (seconds)
 enum WarnKind { kWarnScan, kWarnOdom, kWarnGoal, kWarnCommand, kWarnWrite, kWarnKinds };
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -63,7 +63,8 @@ absl::Status Ros2RobotOptions::Validate() const {
   }
   if (ns != "/") {
     if (absl::StatusOr<std::string> n = ros2::FullyQualifiedName(ns); !n.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat("ros2 option namespace: ", n.status().message()));
+      return absl::InvalidArgumentError(
+          absl::StrCat("ros2 option namespace: ", n.status().message()));
     }
   }
   for (const auto& [field, topic] :
@@ -110,7 +111,8 @@ struct Ros2Robot::Impl {
       last_warn[kind] = now;
       suppressed = std::exchange(suppressed_warnings[kind], 0);
     }
-    logging::Warn(message, {{"domain", static_cast<int64_t>(topics.domain)}, {"suppressed_since_last", suppressed}});
+    logging::Warn(message, {{"domain", static_cast<int64_t>(topics.domain)},
+                            {"suppressed_since_last", suppressed}});
   }
 
   absl::Status FrameProblem(const char* frame) const {
@@ -157,11 +159,11 @@ absl::Status Ros2Robot::Impl::CreateEndpoints() {
     const std::string* name;
     std::string* dds_name;
   };
-  for (const Endpoint& e : {Endpoint{&options.scan_topic, &topics.scan},
-                            Endpoint{&options.odom_topic, &topics.odom},
-                            Endpoint{&options.goal_topic, &topics.goal},
-                            Endpoint{&options.cmd_vel_topic, &topics.cmd_vel},
-                            Endpoint{&options.goal_reached_topic, &topics.goal_reached}}) {
+  for (const Endpoint& e :
+       {Endpoint{&options.scan_topic, &topics.scan}, Endpoint{&options.odom_topic, &topics.odom},
+        Endpoint{&options.goal_topic, &topics.goal},
+        Endpoint{&options.cmd_vel_topic, &topics.cmd_vel},
+        Endpoint{&options.goal_reached_topic, &topics.goal_reached}}) {
     absl::StatusOr<std::string> n = ros2::DdsTopicName(*e.name, options.ns);
     if (!n.ok()) return n.status();
     *e.dds_name = *n;
@@ -169,7 +171,8 @@ absl::Status Ros2Robot::Impl::CreateEndpoints() {
   DdsParticipant& p = participant;
   absl::StatusOr<dds_entity_t> scan_t = p.Topic(&sensor_msgs_msg_dds__LaserScan__desc, topics.scan);
   absl::StatusOr<dds_entity_t> odom_t = p.Topic(&nav_msgs_msg_dds__Odometry__desc, topics.odom);
-  absl::StatusOr<dds_entity_t> goal_t = p.Topic(&geometry_msgs_msg_dds__PoseStamped__desc, topics.goal);
+  absl::StatusOr<dds_entity_t> goal_t =
+      p.Topic(&geometry_msgs_msg_dds__PoseStamped__desc, topics.goal);
   absl::StatusOr<dds_entity_t> cmd_t =
       p.Topic(options.cmd_vel_stamped ? &geometry_msgs_msg_dds__TwistStamped__desc
                                       : &geometry_msgs_msg_dds__Twist__desc,
@@ -180,9 +183,9 @@ absl::Status Ros2Robot::Impl::CreateEndpoints() {
     if (!t->ok()) return t->status();
   }
   absl::StatusOr<dds_entity_t> endpoints[] = {
-      p.Reader(*scan_t, EndpointQos::SensorData(1)),  p.Reader(*odom_t, EndpointQos::SensorData(1)),
-      p.Reader(*goal_t, EndpointQos::SensorData(5)),  p.Reader(*goal_t, EndpointQos::Latched()),
-      p.Writer(*cmd_t, EndpointQos::Reliable(1)),     p.Writer(*reached_t, EndpointQos::Latched())};
+      p.Reader(*scan_t, EndpointQos::SensorData(1)), p.Reader(*odom_t, EndpointQos::SensorData(1)),
+      p.Reader(*goal_t, EndpointQos::SensorData(5)), p.Reader(*goal_t, EndpointQos::Latched()),
+      p.Writer(*cmd_t, EndpointQos::Reliable(1)),    p.Writer(*reached_t, EndpointQos::Latched())};
   for (const auto& e : endpoints) {
     if (!e.ok()) return e.status();
   }
@@ -320,7 +323,8 @@ void Ros2Robot::Impl::Publish(const robot::Twist& cmd) {
     rc = dds_write(cmd_writer, &msg);
   }
   if (rc < 0) {
-    Warn(kWarnWrite, absl::StrCat("ros2: writing ", topics.cmd_vel, " failed: ", dds_strretcode(rc)));
+    Warn(kWarnWrite,
+         absl::StrCat("ros2: writing ", topics.cmd_vel, " failed: ", dds_strretcode(rc)));
   }
 }
 

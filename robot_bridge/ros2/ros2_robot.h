@@ -23,11 +23,11 @@ namespace mirage::robot_bridge {
 // name. The defaults in the root namespace are ROS 2's usual /scan, /odom, /goal_pose (RViz2's
 // "2D Goal Pose"), /cmd_vel and /goal_reached.
 struct Ros2RobotOptions {
-  std::string ns = "/";                    // the node's namespace ("/" or "/a/b")
-  std::string scan_topic = "scan";         // in: sensor_msgs/LaserScan
-  std::string odom_topic = "odom";         // in: nav_msgs/Odometry
-  std::string goal_topic = "goal_pose";    // in: geometry_msgs/PoseStamped
-  std::string cmd_vel_topic = "cmd_vel";   // out: geometry_msgs/Twist (or TwistStamped)
+  std::string ns = "/";                   // the node's namespace ("/" or "/a/b")
+  std::string scan_topic = "scan";        // in: sensor_msgs/LaserScan
+  std::string odom_topic = "odom";        // in: nav_msgs/Odometry
+  std::string goal_topic = "goal_pose";   // in: geometry_msgs/PoseStamped
+  std::string cmd_vel_topic = "cmd_vel";  // out: geometry_msgs/Twist (or TwistStamped)
   // Out, latched (transient local): geometry_msgs/PoseStamped, the goal message as it was
   // received, once per goal when it is reached.
   std::string goal_reached_topic = "goal_reached";

@@ -38,7 +38,8 @@ absl::StatusOr<std::unique_ptr<Ros2SimNode>> Ros2SimNode::Create(const Ros2SimOp
                                   {"cmd_vel", &node->names_.cmd_vel},
                                   {"goal_pose", &node->names_.goal}}) {
     absl::StatusOr<std::string> n = ros2::DdsTopicName(name, options.ns);
-    if (!n.ok()) return absl::InvalidArgumentError(absl::StrCat("--namespace: ", n.status().message()));
+    if (!n.ok())
+      return absl::InvalidArgumentError(absl::StrCat("--namespace: ", n.status().message()));
     *out = *n;
   }
   return node;
@@ -94,13 +95,14 @@ absl::Status Ros2SimNode::Start() {
   participant_.emplace(*std::move(p));
   if (absl::Status s = CreateEndpoints(); !s.ok()) return s;
   if (options_.publish_goal) PublishGoal();
-  std::printf("mirage-ros2-sim: world %d at %g Hz, %s sim, domain %u; publishing %s %s%s%s, "
-              "listening on %s (%s)\n",
-              loop_->world().index, options_.sim.rate_hz,
-              proto_convert::DescribeSimModel(options_.sim.sim_model).c_str(), domain_,
-              names_.scan.c_str(), names_.odom.c_str(), options_.publish_goal ? " " : "",
-              options_.publish_goal ? names_.goal.c_str() : "", names_.cmd_vel.c_str(),
-              options_.cmd_vel_stamped ? "TwistStamped" : "Twist");
+  std::printf(
+      "mirage-ros2-sim: world %d at %g Hz, %s sim, domain %u; publishing %s %s%s%s, "
+      "listening on %s (%s)\n",
+      loop_->world().index, options_.sim.rate_hz,
+      proto_convert::DescribeSimModel(options_.sim.sim_model).c_str(), domain_, names_.scan.c_str(),
+      names_.odom.c_str(), options_.publish_goal ? " " : "",
+      options_.publish_goal ? names_.goal.c_str() : "", names_.cmd_vel.c_str(),
+      options_.cmd_vel_stamped ? "TwistStamped" : "Twist");
   std::fflush(stdout);
   return absl::OkStatus();
 }

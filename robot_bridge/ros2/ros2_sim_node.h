@@ -15,9 +15,9 @@ namespace mirage::robot_bridge {
 
 // How mirage-ros2-sim runs (its flags).
 struct Ros2SimOptions {
-  RealtimeSimOptions sim;  // the world, rate, command timeout, seed, trajectory, model
-  std::string ns = "/";    // the namespace of its topics (scan, odom, cmd_vel, goal_pose)
-  int domain_id = -1;      // -1: $ROS_DOMAIN_ID, else 0
+  RealtimeSimOptions sim;        // the world, rate, command timeout, seed, trajectory, model
+  std::string ns = "/";          // the namespace of its topics (scan, odom, cmd_vel, goal_pose)
+  int domain_id = -1;            // -1: $ROS_DOMAIN_ID, else 0
   bool publish_goal = false;     // the world's goal, latched (transient local), on goal_pose
   bool cmd_vel_stamped = false;  // cmd_vel is geometry_msgs/TwistStamped (else Twist)
   bool reliable_scan = false;    // scans RELIABLE (a simulator's default) instead of sensor data

@@ -54,6 +54,17 @@ TEST(BridgeConfigTest, ShippedFileEqualsTheBuiltInDefaults) {
   EXPECT_EQ(file->ros.goal_topic, d.ros.goal_topic);
   EXPECT_EQ(file->ros.cmd_vel_topic, d.ros.cmd_vel_topic);
   EXPECT_EQ(file->ros.odom_frame, d.ros.odom_frame);
+  EXPECT_EQ(file->ros2.ns, d.ros2.ns);
+  EXPECT_EQ(file->ros2.scan_topic, d.ros2.scan_topic);
+  EXPECT_EQ(file->ros2.odom_topic, d.ros2.odom_topic);
+  EXPECT_EQ(file->ros2.goal_topic, d.ros2.goal_topic);
+  EXPECT_EQ(file->ros2.cmd_vel_topic, d.ros2.cmd_vel_topic);
+  EXPECT_EQ(file->ros2.goal_reached_topic, d.ros2.goal_reached_topic);
+  EXPECT_EQ(file->ros2.cmd_vel_stamped, d.ros2.cmd_vel_stamped);
+  EXPECT_EQ(file->ros2.cmd_vel_frame, d.ros2.cmd_vel_frame);
+  EXPECT_EQ(file->ros2.odom_frame, d.ros2.odom_frame);
+  EXPECT_EQ(file->ros2.laser_mount.yaw, d.ros2.laser_mount.yaw);
+  EXPECT_EQ(file->ros2.domain_id, d.ros2.domain_id);
   EXPECT_EQ(file->log_level, d.log_level);
 }
 
@@ -121,6 +132,13 @@ TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
         navigation { goal_tolerance: 0.5 }
         sim { world: "w.txt" real_time: true seed: 7 }
         ros { scan_topic: "front/scan" laser_x: 0.12 }
+        ros2 {
+          namespace: "/j100"
+          scan_topic: "sensors/lidar2d_0/scan"
+          cmd_vel_stamped: true
+          domain_id: 7
+          laser_yaw: 0.5
+        }
         log { level: "debug" format: FORMAT_JSON }
       )pb",
       "t.textproto");
@@ -141,6 +159,12 @@ TEST(BridgeConfigTest, FieldsOverrideTheDefaults) {
   EXPECT_EQ(s->sim.seed, 7u);
   EXPECT_EQ(s->ros.scan_topic, "front/scan");
   EXPECT_EQ(s->ros.laser_mount.x, 0.12);
+  EXPECT_EQ(s->ros2.ns, "/j100");
+  EXPECT_EQ(s->ros2.scan_topic, "sensors/lidar2d_0/scan");
+  EXPECT_EQ(s->ros2.odom_topic, "odom");  // untouched
+  EXPECT_TRUE(s->ros2.cmd_vel_stamped);
+  EXPECT_EQ(s->ros2.domain_id, 7);
+  EXPECT_EQ(s->ros2.laser_mount.yaw, 0.5);
   EXPECT_EQ(s->log_level, "debug");
   EXPECT_TRUE(s->log_json);
 }
@@ -183,6 +207,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"servers { connect_timeout_s: nan }", "connect_timeout_s"},
         BadConfig{"navigation { goal_tolerance: -1 }", "navigation"},
         BadConfig{"ros { scan_topic: \"\" }", "topic"}, BadConfig{"ros { laser_x: inf }", "mount"},
+        BadConfig{"ros2 { cmd_vel_topic: \"\" }", "ros2: a topic"},
+        BadConfig{"ros2 { laser_y: nan }", "ros2: the laser mount"},
+        BadConfig{"ros2 { domain_id: 233 }", "ros2.domain_id"},
+        BadConfig{"ros2 { domain_id: -2 }", "ros2.domain_id"},
         BadConfig{"log { level: \"loud\" }", "log.level"},
         BadConfig{"link { mode: \"fast\" }", "link.link mode 'fast'"},
         BadConfig{"link { mode: \"predictive\" horizon_steps: 0 }", "lookahead.horizon_steps"},
