@@ -252,6 +252,10 @@ if(TARGET mirage::robot_bridge_ros2)
               DEPS mirage::robot_bridge_ros2)
   mirage_test(ros2_cdr_test robot_bridge/ros2/ros2_cdr_test.cc DEPS mirage::robot_bridge_ros2)
   mirage_test(ros2_robot_test robot_bridge/ros2/ros2_robot_test.cc DEPS mirage::robot_bridge_ros2)
+  mirage_test(ros2_sim_test robot_bridge/ros2/ros2_sim_test.cc DEPS mirage::robot_bridge_ros2)
+  target_compile_definitions(ros2_sim_test
+                             PRIVATE MIRAGE_ROS2_SIM_BINARY="$<TARGET_FILE:mirage-ros2-sim>")
+  add_dependencies(ros2_sim_test mirage-ros2-sim)
   # The robot's side on the other DDS implementation (Fast DDS, types from fastddsgen), when
   # Fast DDS and fastddsgen are found.
   add_subdirectory(robot_bridge/ros2_peer)

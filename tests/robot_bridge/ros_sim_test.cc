@@ -1,18 +1,10 @@
 // mirage-ros-sim as a separate process, driven through a RosRobot on its topics (a real ROS
 // master started by ros_robot_test.sh).
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,80 +12,21 @@
 #include "robot_bridge/ros/ros_robot.h"
 #include "tests/robot_bridge/ros_test_support.h"
 #include "tests/support/barn_dir.h"
+#include "tests/support/child_process.h"
 #include "tests/support/temp_dir.h"
-
-extern char** environ;
 
 namespace mirage::robot_bridge {
 namespace {
 
-// mirage-ros-sim as a child process in namespace 'ns' (killed if this test process dies).
-class SimProcess {
+// mirage-ros-sim as a child process in namespace 'ns' (ROS_NAMESPACE).
+class SimProcess : public testing::ChildProcess {
  public:
-  SimProcess() = default;
-  SimProcess(const SimProcess&) = delete;
-  SimProcess& operator=(const SimProcess&) = delete;
-  ~SimProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-
   void Start(const std::string& ns, const std::vector<std::string>& args,
              const std::string& out_path) {
-    out_path_ = out_path;
-    // Everything the child needs is built before fork: only exec-safe calls after it.
-    std::vector<std::string> env_s;
-    for (char** e = environ; *e != nullptr; ++e) {
-      if (std::string(*e).rfind("ROS_NAMESPACE=", 0) != 0) env_s.emplace_back(*e);
-    }
-    env_s.push_back("ROS_NAMESPACE=" + ns);
-    std::vector<std::string> argv_s = {MIRAGE_ROS_SIM_BINARY};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv, envp;
-    for (std::string& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    for (std::string& e : env_s) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    const pid_t parent = getpid();
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (getppid() != parent) _exit(127);
-      const int fd = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        dup2(fd, STDOUT_FILENO);
-        dup2(fd, STDERR_FILENO);
-      }
-      execve(argv[0], argv.data(), envp.data());
-      _exit(127);
-    }
-    ASSERT_GT(pid_, 0);
+    std::vector<std::string> argv = {MIRAGE_ROS_SIM_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    ChildProcess::Start(argv, {"ROS_NAMESPACE=" + ns}, out_path);
   }
-
-  // The exit status once the process has ended (-1 if killed by a signal).
-  std::optional<int> Poll() {
-    if (exit_code_) return exit_code_;
-    int status = 0;
-    if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    }
-    return exit_code_;
-  }
-
-  std::string Output() const {
-    std::ifstream in(out_path_);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::optional<int> exit_code_;
-  std::string out_path_;
 };
 
 std::string WorldFile(int index) {
