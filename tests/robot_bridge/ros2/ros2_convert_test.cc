@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -94,6 +95,37 @@ TEST(Ros2ConvertTest, ATwistCarriesVAndWOnly) {
   EXPECT_EQ(t.linear.z, 0.0);
   EXPECT_EQ(t.angular.x, 0.0);
   EXPECT_EQ(t.angular.y, 0.0);
+}
+
+TEST(Ros2ConvertTest, ScanToMessageRoundTripKeepsTheLayoutAndPointsAtTheRanges) {
+  const geometry::LidarSpec ust = geometry::LidarSpec::Ust10lx(30.0);
+  std::vector<float> ranges(720, 2.5f);
+  ranges[7] = kInf;
+  sensor_msgs_msg_dds__LaserScan_ msg{};
+  ScanToMessage(ust, ranges, &msg);
+  EXPECT_EQ(msg.ranges._length, 720u);
+  EXPECT_EQ(msg.ranges._buffer, ranges.data());  // not copied
+  EXPECT_FALSE(msg.ranges._release);             // and not freed with the message
+  EXPECT_EQ(msg.intensities._length, 0u);
+  EXPECT_EQ(msg.angle_max, static_cast<float>(ust.AngleMax()));
+  planning::Scan back;
+  ASSERT_TRUE(ScanFromMessage(msg, {}, &back).ok());
+  EXPECT_EQ(back.layout.beams, ust.beams);
+  EXPECT_NEAR(back.layout.angle_min, ust.angle_min, 1e-7);
+  EXPECT_NEAR(back.layout.angle_increment * 719, ust.angle_increment * 719, 1e-6);
+  EXPECT_EQ(back.ranges, ranges);
+}
+
+TEST(Ros2ConvertTest, StampNowIsTheWallClock) {
+  const double before =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const builtin_interfaces_msg_dds__Time_ t = StampNow();
+  const double after =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  EXPECT_LT(t.nanosec, 1000000000u);
+  const double stamp = t.sec + 1e-9 * t.nanosec;
+  EXPECT_GE(stamp, before - 1e-6);
+  EXPECT_LE(stamp, after + 1e-6);
 }
 
 }  // namespace
