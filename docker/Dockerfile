@@ -7,7 +7,8 @@
 # (podman: add --format docker so that the HEALTHCHECK is kept; OCI images have none.)
 # Stages:
 #   build    Debian's dev packages; compiles mirage-server, mirage-bridge and the mirage CLI
-#            (no ROS, tests, benchmarks or fuzzers; -march=x86-64-v3 so the binaries run on any
+#            (the bridge with its ROS 2 backend on Cyclone DDS, required: -DMIRAGE_WITH_ROS2=ON;
+#            no ROS 1, tests, benchmarks or fuzzers; -march=x86-64-v3 so the binaries run on any
 #            AVX2 machine, not only the build machine).
 #   runtime-base  bookworm-slim + the libraries every binary links (gRPC, protobuf, spdlog), a
 #            non-root user. Shared by both images, so its layers are stored once.
@@ -15,11 +16,15 @@
 #   server   (runtime) mirage-server, the mirage CLI (its `health` command is the HEALTHCHECK;
 #            `mirage render` draws pictures) and the shipped models, listening on 0.0.0.0:50051
 #            (gRPC) and 0.0.0.0:9464 (/metrics).
-#   bridge   (runtime-base) mirage-bridge alone: the robot's image carries no cairo and no
-#            fonts; a run's picture is drawn from its trajectory by `mirage render --trajectory`
-#            (the server image's CLI, or any other). The BARN worlds (the repository's
-#            data/barn) are not in this image: mount them at /data/barn (docs/containers.md), or
-#            build docker/bridge-barn.Dockerfile on top.
+#   bridge   (runtime-base) mirage-bridge alone, plus Cyclone DDS's runtime (libddsc0debian)
+#            for its ROS 2 backend: `--robot ros2` talks to a robot's ROS 2 on either RMW
+#            (rmw_fastrtps, rmw_cyclonedds), with no ROS 2 in the image. DDS discovery across
+#            containers needs `--network host`, or Cyclone `Peers` in CYCLONEDDS_URI
+#            (docs/bridge.md "ROS 2"); ROS_DOMAIN_ID picks the domain. The robot's image carries
+#            no cairo and no fonts; a run's picture is drawn from its trajectory by `mirage
+#            render --trajectory` (the server image's CLI, or any other). The BARN worlds (the
+#            repository's data/barn) are not in this image: mount them at /data/barn
+#            (docs/containers.md), or build docker/bridge-barn.Dockerfile on top.
 # docs/containers.md explains every choice.
 
 ARG DEBIAN_IMAGE=debian:bookworm-slim
@@ -27,14 +32,17 @@ ARG DEBIAN_IMAGE=debian:bookworm-slim
 # ---------------------------------------------------------------------------------------------
 FROM ${DEBIAN_IMAGE} AS build
 ARG DEBIAN_FRONTEND=noninteractive
-# What scripts/install_deps.sh installs for the build, less ROS, the tests' and benchmarks'
-# libraries and the tools; ccache makes a rebuild after a small change cheap (cache mount below).
+# What scripts/install_deps.sh installs for the build, less ROS 1, Fast DDS (only the tests
+# use it), the tests' and benchmarks' libraries and the tools; ccache makes a rebuild after a
+# small change cheap (cache mount below). Cyclone DDS for the bridge's ROS 2 backend:
+# cyclonedds-dev, and cyclonedds-tools for idlc (only Recommended by -dev, so named here).
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       build-essential ccache cmake ninja-build pkg-config \
       libabsl-dev libeigen3-dev libspdlog-dev libcli11-dev \
       libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc \
       libcairo2-dev \
+      cyclonedds-dev cyclonedds-tools \
  && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src
@@ -57,16 +65,20 @@ ARG JOBS=2
 # compiles each file once). The base dir (paths relative to /src) and the content check of
 # the compiler make hits independent of where a tree is checked out and of file dates; the
 # build folder sits two levels under the tree, as the presets' build/NAME folders do.
-# ccache also hashes the locale (LANG, LC_*): the ci preset sets the same.
+# ccache also hashes the locale (LANG, LC_*): the ci preset sets the same. The C launcher is
+# for the one C file, idlc's ROS 2 message types. MIRAGE_WITH_ROS2=ON: a missing Cyclone DDS
+# fails the build instead of leaving the bridge without its ROS 2 backend.
 ARG CCACHE_DIR=/root/.cache/ccache
 ENV CCACHE_BASEDIR=/src CCACHE_COMPILERCHECK=content LANG=C.UTF-8
 RUN --mount=type=cache,target=/root/.cache/ccache \
     cmake -S . -B build/image -G Ninja \
       -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_C_COMPILER_LAUNCHER=ccache \
       -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
       -DMIRAGE_ARCH=${MIRAGE_ARCH} \
       -DMIRAGE_WERROR=${MIRAGE_WERROR} \
       -DMIRAGE_WITH_ROS=OFF \
+      -DMIRAGE_WITH_ROS2=ON \
       -DMIRAGE_WITH_PHYSICS=OFF \
       -DMIRAGE_BUILD_TESTS=OFF \
       -DMIRAGE_BUILD_BENCHMARKS=OFF \
@@ -121,6 +133,12 @@ ENTRYPOINT ["mirage-server", "--config", "/etc/mirage/server.textproto"]
 
 # ---------------------------------------------------------------------------------------------
 FROM runtime-base AS bridge
+ARG DEBIAN_FRONTEND=noninteractive
+# The ROS 2 backend's Cyclone DDS (libddsc0debian; it pulls the iceoryx runtime it links and
+# libssl3, already here for gRPC). Here and not in runtime-base: the server never links DDS.
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends libddsc0debian \
+ && rm -rf /var/lib/apt/lists/*
 COPY --from=build /out/mirage-bridge /usr/local/bin/
 # The simulated robot reads $MIRAGE_BARN_DIR/worlds/world_NNN.txt and
 # $MIRAGE_BARN_DIR/containment_walls.txt: mount the BARN folder at /data/barn (read-only).

@@ -9,8 +9,11 @@
 #  4. builds the server and bridge images (docker/Dockerfile, --pull=never, layer cache and
 #     ccache kept between runs) and the bridge image with the BARN worlds baked in;
 #  5. checks the images: no compilers, a non-root user, no missing library, the HEALTHCHECK,
-#     no cairo and no fonts in the bridge image, the Kubernetes ConfigMap's server config
-#     accepted by the server;
+#     no cairo and no fonts in the bridge image, Cyclone DDS linked by the bridge and absent
+#     from the server image, the Kubernetes ConfigMap's server config accepted by the server;
+#     then the bridge's ROS 2 backend in its image: `--robot ros2` on the container's loopback
+#     (--network none, inline CYCLONEDDS_URI, ROS_DOMAIN_ID=42) comes up and exits 0 on
+#     SIGTERM, and the built-in robots include ros2;
 #  6. starts the compose stack's three server replicas, waits for their gRPC health, lets the
 #     bridge drive the simulated robot (real time) through a BARN world against all three,
 #     kills one replica during the drive and checks that the robot still reaches the goal;
@@ -51,7 +54,7 @@ while [ $# -gt 0 ]; do
     --fresh-base) FRESH_BASE=1 ;;
     --no-cache) NO_CACHE=(--no-cache) ;;
     --keep) KEEP=1 ;;
-    -h|--help) sed -n '2,34p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo pipefail/p' "$0" | sed '$d'; exit 0 ;;
     *) echo "containers_test: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -304,6 +307,19 @@ lean="$(podman run --rm --entrypoint sh "$BRIDGE_IMAGE" -c \
    ls /usr/share/fonts 2>/dev/null | wc -l; command -v mirage | wc -l' | tr '\n' ' ')"
 [ "$lean" = "0 0 0 0 " ] && ok "$BRIDGE_IMAGE: no cairo, no fonts, no mirage CLI" ||
   fail "$BRIDGE_IMAGE is not lean (cairo libraries, packages, fonts, CLI: $lean)"
+# DDS is the bridge's alone (its ROS 2 backend): mirage-bridge links Cyclone DDS, and the
+# server image neither links it nor carries it (libddsc0debian is in the bridge stage only).
+dds="$(podman run --rm --entrypoint sh "$BRIDGE_IMAGE" -c \
+  'ldd /usr/local/bin/mirage-bridge |
+   awk "/libddsc|libiceoryx/ { printf \"%s%s \", \$1, (\$3 ~ /^\\// ? \"\" : \" (not found)\") }"')"
+[[ "$dds" == *"libddsc.so.0debian "* && "$dds" != *"not found"* ]] &&
+  ok "$BRIDGE_IMAGE: mirage-bridge links Cyclone DDS, found: ${dds% }" ||
+  fail "$BRIDGE_IMAGE: mirage-bridge does not link Cyclone DDS, or it is not found (ldd: ${dds:-no libddsc})"
+sdds="$(podman run --rm --no-healthcheck --entrypoint sh "$SERVER_IMAGE" -c \
+  'ldd /usr/local/bin/* | grep -c libddsc; ls /usr/lib/x86_64-linux-gnu | grep -c -e libddsc -e iceoryx;
+   dpkg-query -W -f "\${Package}\n" | grep -c -e cyclonedds -e libddsc -e iceoryx; true' | tr '\n' ' ')"
+[ "$sdds" = "0 0 0 " ] && ok "$SERVER_IMAGE: no DDS (not linked, no libddsc, no package)" ||
+  fail "$SERVER_IMAGE carries DDS (linked, libraries, packages: $sdds)"
 podman run --rm --no-healthcheck --entrypoint sh "$SERVER_IMAGE" -c \
   'ls /usr/lib/x86_64-linux-gnu | grep -q cairo && ls /usr/share/fonts/truetype/dejavu | grep -q ttf' &&
   ok "$SERVER_IMAGE: cairo and the DejaVu fonts (the CLI's pictures)" ||
@@ -328,6 +344,40 @@ line="$(podman logs "$cid" 2>&1 | grep "listening on" || true)"
 podman rm -f "$cid" >/dev/null 2>&1 || true
 [[ "$line" == *"listening on 0.0.0.0:50051"* ]] && ok "deploy/k8s ConfigMap config: $line" ||
   fail "the server did not start with deploy/k8s/configmap.yaml's config"
+phase_end
+
+# --- 5b. the bridge's ROS 2 backend --------------------------------------------------------
+# `--robot ros2` in the image: Cyclone DDS starts on the container's own loopback (--network
+# none; the config of tests/robot_bridge/ros2/cyclonedds_loopback.xml, inline, as
+# CYCLONEDDS_URI takes it), joins ROS_DOMAIN_ID's domain and creates ROS 2's topics; with no
+# robot and no server it waits for a goal, and SIGTERM (podman stop) ends it with exit 0.
+# Hardened as the compose file runs the bridge (read-only, no capabilities).
+phase_start "bridge: ROS 2 backend"
+ROS2_URI='<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any"><General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>'
+cid="$(podman run -d --network none --read-only --cap-drop ALL --security-opt no-new-privileges \
+  -e "CYCLONEDDS_URI=$ROS2_URI" -e ROS_DOMAIN_ID=42 "$BRIDGE_IMAGE" \
+  --robot ros2 --server 127.0.0.1:1)"
+for _ in $(seq 100); do  # the bridge first waits 2 s for the (absent) server
+  podman logs "$cid" 2>&1 | grep "ros2 robot up" >/dev/null && break
+  podman ps -q --filter "id=$cid" | grep . >/dev/null || break
+  sleep 0.2
+done
+sleep 0.5  # running, not only started: it must still be up when stopped
+running="$(podman inspect --format '{{.State.Running}}' "$cid")"
+podman stop -t 10 "$cid" >/dev/null
+code="$(podman inspect --format '{{.State.ExitCode}}' "$cid")"
+podman logs "$cid" >"$OUT/bridge-ros2.log" 2>&1 || true
+podman rm -f "$cid" >/dev/null 2>&1 || true
+line="$(grep "ros2 robot up" "$OUT/bridge-ros2.log" || true)"
+[[ "$line" =~ (^| )domain=42( |$) && "$line" =~ (^| )cmd_vel=rt/cmd_vel( |$) ]] &&
+  ok "bridge --robot ros2 in the image (--network none, ROS_DOMAIN_ID=42): ${line#*info  }" ||
+  { tail -5 "$OUT/bridge-ros2.log" >&2; fail "bridge --robot ros2: no 'ros2 robot up' with domain=42 and cmd_vel=rt/cmd_vel (see $OUT/bridge-ros2.log)"; }
+[ "$running" = true ] && [ "$code" = 0 ] &&
+  ok "bridge --robot ros2 stayed up and exited 0 on SIGTERM" ||
+  fail "bridge --robot ros2: running when stopped $running, exit $code (see $OUT/bridge-ros2.log)"
+err="$(podman run --rm --network none "$BRIDGE_IMAGE" --robot nosuch 2>&1 || true)"
+[[ "$err" == *"is not built in ("*ros2*")"* ]] && ok "bridge image's built-in robots include ros2: $err" ||
+  fail "bridge image: ros2 not among the built-in robots: $err"
 phase_end
 
 # --- 6. the compose stack ------------------------------------------------------------------
