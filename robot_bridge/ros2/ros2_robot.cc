@@ -133,7 +133,10 @@ struct Ros2Robot::Impl {
   const Clock::time_point start;
   DdsParticipant participant;
   Topics topics;
-  dds_entity_t scan_reader = 0, odom_reader = 0, goal_readers[2] = {0, 0};
+  // Goals: reliable + volatile (RViz2's and other reliable writers, retransmitted when the
+  // writer saw us before we saw it), best effort + volatile (best-effort writers), reliable +
+  // transient local (a latched goal sent before we joined).
+  dds_entity_t scan_reader = 0, odom_reader = 0, goal_readers[3] = {0, 0, 0};
   dds_entity_t cmd_writer = 0, reached_writer = 0;
   dds_entity_t waitset = 0, guard = 0;
   std::thread receiver;
@@ -184,17 +187,17 @@ absl::Status Ros2Robot::Impl::CreateEndpoints() {
   }
   absl::StatusOr<dds_entity_t> endpoints[] = {
       p.Reader(*scan_t, EndpointQos::SensorData(1)), p.Reader(*odom_t, EndpointQos::SensorData(1)),
-      p.Reader(*goal_t, EndpointQos::SensorData(5)), p.Reader(*goal_t, EndpointQos::Latched()),
-      p.Writer(*cmd_t, EndpointQos::Reliable(1)),    p.Writer(*reached_t, EndpointQos::Latched())};
+      p.Reader(*goal_t, EndpointQos::Reliable(5)),   p.Reader(*goal_t, EndpointQos::SensorData(5)),
+      p.Reader(*goal_t, EndpointQos::Latched()),     p.Writer(*cmd_t, EndpointQos::Reliable(1)),
+      p.Writer(*reached_t, EndpointQos::Latched())};
   for (const auto& e : endpoints) {
     if (!e.ok()) return e.status();
   }
   scan_reader = *endpoints[0];
   odom_reader = *endpoints[1];
-  goal_readers[0] = *endpoints[2];
-  goal_readers[1] = *endpoints[3];
-  cmd_writer = *endpoints[4];
-  reached_writer = *endpoints[5];
+  for (int i = 0; i < 3; ++i) goal_readers[i] = *endpoints[2 + i];
+  cmd_writer = *endpoints[5];
+  reached_writer = *endpoints[6];
 
   waitset = dds_create_waitset(p.handle());
   guard = dds_create_guardcondition(p.handle());
@@ -203,7 +206,8 @@ absl::Status Ros2Robot::Impl::CreateEndpoints() {
   if (dds_return_t rc = dds_waitset_attach(waitset, guard, 0); rc < 0) {
     return ros2::DdsError("DDS waitset attach", rc);
   }
-  for (dds_entity_t reader : {scan_reader, odom_reader, goal_readers[0], goal_readers[1]}) {
+  for (dds_entity_t reader :
+       {scan_reader, odom_reader, goal_readers[0], goal_readers[1], goal_readers[2]}) {
     const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
     if (cond < 0) return ros2::DdsError("DDS read condition", cond);
     if (dds_return_t rc = dds_waitset_attach(waitset, cond, reader); rc < 0) {
@@ -273,6 +277,20 @@ void Ros2Robot::Impl::OnOdometry(const nav_msgs_msg_dds__Odometry_& msg) {
 void Ros2Robot::Impl::OnGoal(const geometry_msgs_msg_dds__PoseStamped_& msg,
                              const dds_sample_info_t& info) {
   const geometry_msgs_msg_dds__Point_& p = msg.pose.position;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    // A goal reaches every reader its writer matches: the same writer and source time is the
+    // same sample, taken (or refused) once.
+    const std::pair<dds_instance_handle_t, dds_time_t> key{info.publication_handle,
+                                                           info.source_timestamp};
+    if (std::find(recent_goal_keys.begin(), recent_goal_keys.end(), key) !=
+        recent_goal_keys.end()) {
+      ++stats.duplicate_goals;
+      return;
+    }
+    recent_goal_keys.push_back(key);
+    if (recent_goal_keys.size() > kRecentGoalKeys) recent_goal_keys.pop_front();
+  }
   absl::Status s = FrameProblem(msg.header.frame_id);
   if (s.ok() && (!std::isfinite(p.x) || !std::isfinite(p.y))) {
     s = absl::InvalidArgumentError("non-finite position");
@@ -289,16 +307,6 @@ void Ros2Robot::Impl::OnGoal(const geometry_msgs_msg_dds__PoseStamped_& msg,
   uint64_t sequence = 0;
   {
     std::lock_guard<std::mutex> lock(mutex);
-    // A latched goal reaches both readers: the same writer and source time is the same goal.
-    const std::pair<dds_instance_handle_t, dds_time_t> key{info.publication_handle,
-                                                           info.source_timestamp};
-    if (std::find(recent_goal_keys.begin(), recent_goal_keys.end(), key) !=
-        recent_goal_keys.end()) {
-      ++stats.duplicate_goals;
-      return;
-    }
-    recent_goal_keys.push_back(key);
-    if (recent_goal_keys.size() > kRecentGoalKeys) recent_goal_keys.pop_front();
     sequence = ++goal_sequence;
     goal = GoalReading{sequence, {p.x, p.y}};
     recent_goals.push_back(StoredGoal{sequence, msg.header.stamp,

@@ -51,9 +51,11 @@ struct Ros2RobotOptions {
 // RobotBackend on ROS 2 topics. Subscriptions and their QoS:
 //   scan, odom: BEST_EFFORT, VOLATILE, KEEP_LAST 1 - matches the sensor-data publishers of
 //     drivers and the reliable ones of simulators alike;
-//   goal: two readers - BEST_EFFORT VOLATILE (matches every writer, RViz2's included) and
-//     RELIABLE TRANSIENT_LOCAL (receives a latched goal published before the bridge came up);
-//     a goal both deliver counts once;
+//   goal: three readers - RELIABLE VOLATILE (RViz2's "2D Goal Pose" and other reliable
+//     writers; a goal sent while discovery is still one-sided is retransmitted), BEST_EFFORT
+//     VOLATILE (best-effort writers) and RELIABLE TRANSIENT_LOCAL (a latched goal published
+//     before the bridge came up); a goal several deliver counts once (its writer and source
+//     time);
 //   cmd_vel: RELIABLE, VOLATILE, KEEP_LAST 1; goal_reached: RELIABLE, TRANSIENT_LOCAL, depth 1.
 // Messages are taken on a thread of its own (a DDS waitset) and kept newest-only.
 //
@@ -105,7 +107,7 @@ class Ros2Robot : public RobotBackend {
     int64_t scans = 0;
     int64_t odometry = 0;
     int64_t goals = 0;
-    int64_t duplicate_goals = 0;  // the same goal from both goal readers
+    int64_t duplicate_goals = 0;  // the same goal from another goal reader
     int64_t dropped_scans = 0;
     int64_t dropped_odometry = 0;
     int64_t dropped_goals = 0;

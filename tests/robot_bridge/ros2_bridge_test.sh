@@ -101,14 +101,14 @@ echo "(a) $(grep 'reached the goal' "$WORK/peer.out")"
 # (b) A scan dropout two seconds into the drive: the robot is stopped.
 run_peer 300 --drop-scans-after 2 --stop-within-ms 200 --scan-timeout-ms 150
 [ "$STATUS" -eq 0 ] || fail "(b) peer exit $STATUS"
-echo "(b) $(grep 'scan dropout' "$WORK/peer.out")"
+echo "(b) $(grep 'zero cmd_vel' "$WORK/peer.out")"
 grep "safety stop" "$WORK/bridge.log" | grep "scan stale" > /dev/null ||
   fail "(b) stop reason: $(grep 'safety stop' "$WORK/bridge.log" | tail -2)"
 
 # (c) The server killed mid-drive: a zero cmd_vel within 200 ms, and the reason.
 "$PEER" "${WORLD[@]}" --measure-stop --stop-within-ms 200 > "$WORK/peer.out" 2>&1 &
 PEER_PID=$!
-for _ in $(seq 1 100); do grep -q "banner\|publishing" "$WORK/peer.out" && break; sleep 0.1; done
+for _ in $(seq 1 100); do grep -q "publishing" "$WORK/peer.out" && break; sleep 0.1; done
 sleep 3
 kill -0 "$PEER_PID" 2>/dev/null || fail "(c) the peer ended before the kill"
 kill -KILL "$SERVER_PID"
@@ -117,7 +117,7 @@ SERVER_PID=""
 wait_exit "$PEER_PID" 100 || fail "(c) the peer did not finish"
 PEER_PID=""
 [ "$STATUS" -eq 0 ] || fail "(c) peer exit $STATUS"
-echo "(c) $(grep 'stop:' "$WORK/peer.out")"
+echo "(c) $(grep 'zero cmd_vel' "$WORK/peer.out")"
 grep "safety stop" "$WORK/bridge.log" | grep "server" > /dev/null ||
   fail "(c) stop reason: $(grep 'safety stop' "$WORK/bridge.log" | tail -2)"
 

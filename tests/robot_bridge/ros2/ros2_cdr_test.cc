@@ -3,7 +3,8 @@
 // primitive aligned to its size from the byte after the header (doubles to 8), strings a
 // uint32 length with the NUL counted, sequences a uint32 count. These are the bytes a ROS 2
 // node on either RMW (rmw_cyclonedds, rmw_fastrtps) puts on the wire for the same message
-// (docs/design/ros2_backend.md), and the DDS type names are ROS 2's.
+// (docs/design/ros2_backend.md), and the DDS type names are ROS 2's. The hand-written bytes are
+// cdr_vectors.h's, which ros2_peer/ros2_fastdds_cdr_test.cc checks Fast DDS against too.
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
@@ -14,11 +15,12 @@
 #include <vector>
 
 #include "ros2_msgs.h"
+#include "tests/robot_bridge/ros2/cdr_vectors.h"
 
 namespace mirage::robot_bridge::ros2 {
 namespace {
 
-using Bytes = std::vector<uint8_t>;
+using cdr_vectors::Bytes;
 
 // One participant in 'domain' with a writer and a reader of 'desc' on 'topic' (loopback only):
 // one 'sample' as the reader receives it, in the serialized form the writer put it in.
@@ -69,18 +71,30 @@ class Loop {
   dds_entity_t participant_ = 0, topic_ = 0, reader_ = 0, writer_ = 0;
 };
 
-void Append(Bytes* b, std::initializer_list<uint8_t> bytes) { b->insert(b->end(), bytes); }
-
 TEST(Ros2CdrTest, ATwistIsSixLittleEndianDoublesAfterTheHeader) {
   Loop loop(61, &geometry_msgs_msg_dds__Twist__desc, "rt/cmd_vel");
   EXPECT_EQ(loop.TypeName(), "geometry_msgs::msg::dds_::Twist_");
   geometry_msgs_msg_dds__Twist_ twist{};
   twist.linear.x = 0.5;
   twist.angular.z = -0.25;
-  Bytes want = {0x00, 0x01, 0x00, 0x00};                                // CDR_LE, no options
-  Append(&want, {0, 0, 0, 0, 0, 0, 0xe0, 0x3f});                        // linear.x 0.5
-  for (int i = 0; i < 4; ++i) Append(&want, {0, 0, 0, 0, 0, 0, 0, 0});  // linear.y, z, angular.x, y
-  Append(&want, {0, 0, 0, 0, 0, 0, 0xd0, 0xbf});                        // angular.z -0.25
+  const Bytes want = cdr_vectors::Twist();
+  ASSERT_EQ(want.size(), 52u);
+  EXPECT_EQ(loop.Roundtrip(&twist), want);
+}
+
+TEST(Ros2CdrTest, ATwistStampedPadsItsFrameToTheFirstDouble) {
+  // Domain 61 too, on a topic of its own, so it can't cross the Twist test run beside it.
+  Loop loop(61, &geometry_msgs_msg_dds__TwistStamped__desc, "rt/cmd_vel_stamped");
+  EXPECT_EQ(loop.TypeName(), "geometry_msgs::msg::dds_::TwistStamped_");
+  char frame[] = "base_link";
+  geometry_msgs_msg_dds__TwistStamped_ twist{};
+  twist.header.stamp.sec = 7;
+  twist.header.stamp.nanosec = 500;
+  twist.header.frame_id = frame;
+  twist.twist.linear.x = 0.5;
+  twist.twist.angular.z = -0.25;
+  const Bytes want = cdr_vectors::TwistStamped();
+  ASSERT_EQ(want.size(), 76u);
   EXPECT_EQ(loop.Roundtrip(&twist), want);
 }
 
@@ -101,16 +115,32 @@ TEST(Ros2CdrTest, ALaserScanIsItsHeaderFloatsAndTwoSequences) {
   scan.ranges._length = scan.ranges._maximum = 3;
   scan.ranges._buffer = ranges;
   scan.ranges._release = false;
-  Bytes want = {0x00, 0x01, 0x00, 0x00};
-  Append(&want, {0x07, 0, 0, 0, 0xf4, 0x01, 0, 0});                  // stamp 7 s, 500 ns
-  Append(&want, {0x06, 0, 0, 0, 'l', 'a', 's', 'e', 'r', 0, 0, 0});  // "laser\0", pad to 4
-  Append(&want, {0, 0, 0, 0xbf, 0, 0, 0, 0x3f, 0, 0, 0, 0x3f});      // -0.5, 0.5, 0.5
-  Append(&want, {0, 0, 0, 0, 0, 0, 0, 0});                           // time_inc, scan_time
-  Append(&want, {0xcd, 0xcc, 0xcc, 0x3d, 0, 0, 0xf0, 0x41});         // 0.1f, 30
-  Append(&want, {0x03, 0, 0, 0, 0, 0, 0x80, 0x3f, 0, 0, 0, 0x40, 0, 0, 0x40, 0x40});  // 1, 2, 3
-  Append(&want, {0, 0, 0, 0});  // no intensities
+  const Bytes want = cdr_vectors::LaserScan();
   ASSERT_EQ(want.size(), 72u);
   EXPECT_EQ(loop.Roundtrip(&scan), want);
+}
+
+// The doubles align to 8 from the byte after the header (XCDR2 would align them to 4): the
+// child frame's end (34) is padded to 40.
+TEST(Ros2CdrTest, AnOdometryAlignsItsDoublesToEight) {
+  Loop loop(60, &nav_msgs_msg_dds__Odometry__desc, "rt/odom");
+  EXPECT_EQ(loop.TypeName(), "nav_msgs::msg::dds_::Odometry_");
+  char frame[] = "odom";
+  char child[] = "base_link";
+  nav_msgs_msg_dds__Odometry_ odom{};
+  odom.header.stamp.sec = 7;
+  odom.header.stamp.nanosec = 500;
+  odom.header.frame_id = frame;
+  odom.child_frame_id = child;
+  odom.pose.pose.position.x = 1.0;
+  odom.pose.pose.orientation.w = 1.0;
+  odom.twist.twist.linear.x = 0.5;
+  const Bytes want = cdr_vectors::Odometry();
+  ASSERT_EQ(want.size(), 724u);
+  ASSERT_EQ(want.size(), cdr_vectors::kHeaderSize + cdr_vectors::kOdometryEnd);
+  EXPECT_EQ(want[cdr_vectors::kHeaderSize + cdr_vectors::kOdometryChildFrameId], 10u);
+  EXPECT_EQ(want[cdr_vectors::kHeaderSize + cdr_vectors::kOdometryPositionX + 7], 0x3fu);
+  EXPECT_EQ(loop.Roundtrip(&odom), want);
 }
 
 }  // namespace

@@ -186,10 +186,11 @@ TEST_F(Ros2RobotTest, ALatchedGoalPublishedBeforeTheBridgeCameUpArrivesOnce) {
   ASSERT_TRUE(WaitFor([&] { return robot->LatestGoal().has_value(); }));
   EXPECT_EQ(robot->LatestGoal()->goal.x, 3.0);
   EXPECT_EQ(robot->LatestGoal()->sequence, 1u);
-  // A goal from the latched writer now reaches both goal readers: still one new goal.
+  // A goal from the latched writer now reaches all three goal readers: still one new goal.
+  ASSERT_TRUE(WaitFor([&] { return ros2::MatchedCount(latched, true) == 3; }));
   const geometry_msgs_msg_dds__PoseStamped_ second = GoalMessage("odom", 5.0, 6.0, 12);
   ASSERT_EQ(dds_write(latched, &second), DDS_RETCODE_OK);
-  ASSERT_TRUE(WaitFor([&] { return robot->stats().duplicate_goals == 1; }));
+  ASSERT_TRUE(WaitFor([&] { return robot->stats().duplicate_goals == 2; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(robot->stats().goals, 2);
   EXPECT_EQ(robot->LatestGoal()->sequence, 2u);
@@ -211,7 +212,29 @@ TEST_F(Ros2RobotTest, AVolatileGoalAsRvizSendsItArrivesAndOtherFramesAreRefused)
   dds_write(w, &goal);
   ASSERT_TRUE(WaitFor([&] { return robot->LatestGoal().has_value(); }));
   EXPECT_EQ(robot->LatestGoal()->goal.x, -1.75);
+  // The reliable and the best-effort volatile readers both have each sample: one goal, and
+  // one refusal.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(robot->stats().goals, 1);
+  EXPECT_EQ(robot->stats().dropped_goals, 1);
+  EXPECT_EQ(robot->LatestGoal()->sequence, 1u);
+  EXPECT_LE(robot->stats().duplicate_goals, 2);
+}
+
+TEST_F(Ros2RobotTest, ABestEffortGoalWriterIsHeardToo) {
+  std::unique_ptr<Ros2Robot> robot = MakeRobot(85);
+  ASSERT_NE(robot, nullptr);
+  Peer peer(85);
+  const dds_entity_t w = peer.Writer(&geometry_msgs_msg_dds__PoseStamped__desc, "rt/goal_pose",
+                                     EndpointQos::SensorData(5));
+  ASSERT_TRUE(WaitFor([&] { return ros2::MatchedCount(w, true) == 1; }));  // the BE reader only
+  int sec = 0;
+  ASSERT_TRUE(WaitFor([&] {
+    const geometry_msgs_msg_dds__PoseStamped_ goal = GoalMessage("odom", 7.0, 1.0, ++sec);
+    dds_write(w, &goal);
+    return robot->LatestGoal().has_value();
+  }));
+  EXPECT_EQ(robot->LatestGoal()->goal.x, 7.0);
   EXPECT_EQ(robot->stats().duplicate_goals, 0);
 }
 
