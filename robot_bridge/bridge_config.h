@@ -30,8 +30,8 @@ struct BridgeSettings {
     // mode is predictive or auto, whose horizons need one in simulation time.
     sim::LinkConfig network;
     // Whether the bridge's requests cross the simulated network (not in real time).
-    bool UsesNetwork(const ControlLoopConfig& loop) const {
-      return !real_time && (!network.Ideal() || loop.link_mode != LinkMode::kSync);
+    bool UsesNetwork(const ControlLoopConfig& loop_config) const {
+      return !real_time && (!network.Ideal() || loop_config.link_mode != LinkMode::kSync);
     }
   } sim;
 

@@ -74,10 +74,15 @@ wait_bridge_ready() {
   done
   fail "the bridge did not join the domain"
 }
+# The Fast DDS peer's environment (env execs it: $! is the peer). Under AddressSanitizer (the sanitize preset) without its new/delete size
+# check: Debian's Fast DDS 2.9.1 deletes its statistics reader through a base of another size in
+# delete_contained_entities (in the library, not in our code; ASan cannot suppress that check by
+# library).
+PEER_ENV=(env "ASAN_OPTIONS=${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}new_delete_type_mismatch=0")
 run_peer() {  # timeout-tenths, peer flags...: runs the peer to its end; its status in $STATUS
   local tenths="$1"
   shift
-  "$PEER" "${WORLD[@]}" "$@" > "$WORK/peer.out" 2>&1 &
+  "${PEER_ENV[@]}" "$PEER" "${WORLD[@]}" "$@" > "$WORK/peer.out" 2>&1 &
   PEER_PID=$!
   wait_exit "$PEER_PID" "$tenths" || fail "the peer did not finish in $((tenths / 10)) s"
   PEER_PID=""
@@ -101,12 +106,12 @@ echo "(a) $(grep 'reached the goal' "$WORK/peer.out")"
 # (b) A scan dropout two seconds into the drive: the robot is stopped.
 run_peer 300 --drop-scans-after 2 --stop-within-ms 200 --scan-timeout-ms 150
 [ "$STATUS" -eq 0 ] || fail "(b) peer exit $STATUS"
-echo "(b) $(grep 'zero cmd_vel' "$WORK/peer.out")"
+echo "(b) $(grep 'ms after' "$WORK/peer.out")"
 grep "safety stop" "$WORK/bridge.log" | grep "scan stale" > /dev/null ||
   fail "(b) stop reason: $(grep 'safety stop' "$WORK/bridge.log" | tail -2)"
 
 # (c) The server killed mid-drive: a zero cmd_vel within 200 ms, and the reason.
-"$PEER" "${WORLD[@]}" --measure-stop --stop-within-ms 200 > "$WORK/peer.out" 2>&1 &
+"${PEER_ENV[@]}" "$PEER" "${WORLD[@]}" --measure-stop --stop-within-ms 200 > "$WORK/peer.out" 2>&1 &
 PEER_PID=$!
 for _ in $(seq 1 100); do grep -q "publishing" "$WORK/peer.out" && break; sleep 0.1; done
 sleep 3
@@ -117,7 +122,7 @@ SERVER_PID=""
 wait_exit "$PEER_PID" 100 || fail "(c) the peer did not finish"
 PEER_PID=""
 [ "$STATUS" -eq 0 ] || fail "(c) peer exit $STATUS"
-echo "(c) $(grep 'zero cmd_vel' "$WORK/peer.out")"
+echo "(c) $(grep 'ms after' "$WORK/peer.out")"
 grep "safety stop" "$WORK/bridge.log" | grep "server" > /dev/null ||
   fail "(c) stop reason: $(grep 'safety stop' "$WORK/bridge.log" | tail -2)"
 

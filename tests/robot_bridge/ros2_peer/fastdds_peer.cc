@@ -22,6 +22,9 @@
 namespace mirage::robot_bridge::ros2_peer {
 namespace {
 
+// How long the goal writer's match count must hold still before the goal is sent.
+constexpr auto kMatchesSettled = std::chrono::milliseconds(500);
+
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 using geometry_msgs::msg::dds_::PoseStamped_;
@@ -205,14 +208,22 @@ absl::Status FastDdsPeer::CreateEndpoints() {
 
 absl::Status FastDdsPeer::WaitForGoalReader(std::chrono::milliseconds timeout,
                                             const std::function<bool()>& keep_going) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
+  using std::chrono::steady_clock;
+  const auto deadline = steady_clock::now() + timeout;
+  int32_t count = 0;
+  steady_clock::time_point since = steady_clock::now();
+  while (steady_clock::now() < deadline) {
     if (!keep_going()) return absl::CancelledError("stopped while waiting for a goal reader");
     dds::PublicationMatchedStatus status;
     if (goal_writer_->get_publication_matched_status(status) == ReturnCode_t::RETCODE_OK &&
-        status.current_count > 0) {
-      return absl::OkStatus();
+        status.current_count != count) {
+      count = status.current_count;
+      since = steady_clock::now();
     }
+    // Every reader of the bridge matched (the count has settled): a volatile sample goes only
+    // to the readers matched when it is written, so one sent after the first match alone could
+    // reach a best-effort reader that drops it, and miss the reliable one.
+    if (count > 0 && steady_clock::now() - since >= kMatchesSettled) return absl::OkStatus();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return absl::DeadlineExceededError(absl::StrCat("no reader of ", options_.goal, " within ",

@@ -65,8 +65,9 @@ class FastDdsPeer {
   FastDdsPeer(const FastDdsPeer&) = delete;
   FastDdsPeer& operator=(const FastDdsPeer&) = delete;
 
-  // Until the goal writer has a matched reader: DeadlineExceeded after 'timeout', Cancelled
-  // when 'keep_going' turns false.
+  // Until the goal writer has matched readers and their count held still for 0.5 s (the
+  // bridge has several goal readers): DeadlineExceeded after 'timeout', Cancelled when
+  // 'keep_going' turns false.
   absl::Status WaitForGoalReader(std::chrono::milliseconds timeout,
                                  const std::function<bool()>& keep_going);
 
