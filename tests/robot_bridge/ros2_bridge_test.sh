@@ -122,6 +122,7 @@ SERVER_PID=""
 wait_exit "$PEER_PID" 100 || fail "(c) the peer did not finish"
 PEER_PID=""
 [ "$STATUS" -eq 0 ] || fail "(c) peer exit $STATUS"
+grep -q " 0 check failures" "$WORK/peer.out" || fail "(c) checks: $(tail -3 "$WORK/peer.out")"
 echo "(c) $(grep 'ms after' "$WORK/peer.out")"
 grep "safety stop" "$WORK/bridge.log" | grep "server" > /dev/null ||
   fail "(c) stop reason: $(grep 'safety stop' "$WORK/bridge.log" | tail -2)"

@@ -47,11 +47,9 @@ target_include_directories(mirage_ros2_msgs_fastdds SYSTEM PUBLIC ${_fg})
 target_link_libraries(mirage_ros2_msgs_fastdds PUBLIC fastrtps fastcdr)
 
 # The peer: a BARN world in real time (RealtimeSimLoop) behind ROS 2's topics on Fast DDS; the
-# ROS 2 bridge test script runs it ($<TARGET_FILE:ros2_fastdds_peer>). ros2_names.cc is compiled
-# in (not linked through mirage::robot_bridge_ros2, which would bring Cyclone's ros2_msgs.h onto
-# the include path) so the peer names topics and domains by the bridge's own rules.
-add_executable(ros2_fastdds_peer ros2_fastdds_peer.cc fastdds_peer.cc peer_checks.cc
-                                 ${PROJECT_SOURCE_DIR}/robot_bridge/ros2/ros2_names.cc)
+# ROS 2 bridge test script runs it ($<TARGET_FILE:ros2_fastdds_peer>). It shares no DDS code
+# with the bridge: its topic names and domain are ROS 2's rules written out on its own.
+add_executable(ros2_fastdds_peer ros2_fastdds_peer.cc fastdds_peer.cc peer_checks.cc)
 target_include_directories(ros2_fastdds_peer PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ros2_fastdds_peer PRIVATE mirage_ros2_msgs_fastdds fastrtps fastcdr
                                                 mirage::robot_bridge_realtime_sim mirage::common

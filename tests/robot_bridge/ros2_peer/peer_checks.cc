@@ -86,7 +86,8 @@ void PeerChecks::OnCommand(const double linear[3], const double angular[3], Cloc
   ++commands_;
   CheckCommand(linear, angular);
   if (!first_command_) first_command_ = now;
-  if (!(linear[0] == 0.0 && angular[2] == 0.0)) return;
+  last_command_zero_ = linear[0] == 0.0 && angular[2] == 0.0;
+  if (!last_command_zero_) return;
   ++zero_commands_;
   // The first zero after SIGUSR1, or after the scans stopped, decides the timed check.
   if (options_.measure_stop && stop_signal_) {
@@ -135,6 +136,8 @@ void PeerChecks::OnStopSignal(Clock::time_point now) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (stop_signal_) return;
   stop_signal_ = now;
+  // A stop is only measured from a robot that was driving: else the zero proves nothing.
+  if (last_command_zero_) Fail("SIGUSR1 came while the bridge was not driving (a zero cmd_vel)");
   Print("stop: SIGUSR1, waiting for a zero cmd_vel");
 }
 

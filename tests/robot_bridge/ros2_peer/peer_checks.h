@@ -72,6 +72,7 @@ class PeerChecks {
   const std::vector<Goal> goals_;
   mutable std::mutex mutex_;  // guards the rest
   int64_t commands_ = 0, zero_commands_ = 0;
+  bool last_command_zero_ = true;  // the newest cmd_vel was a stop
   int check_failures_ = 0;
   int sent_ = -1;     // index of the goal last sent
   int reached_ = -1;  // index of the last goal reached

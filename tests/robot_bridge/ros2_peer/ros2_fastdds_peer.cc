@@ -46,7 +46,6 @@
 #include "absl/strings/str_cat.h"
 #include "robot_bridge/realtime_sim_flags.h"
 #include "robot_bridge/realtime_sim_loop.h"
-#include "robot_bridge/ros2/ros2_names.h"
 #include "tests/robot_bridge/ros2_peer/fastdds_peer.h"
 #include "tests/robot_bridge/ros2_peer/peer_checks.h"
 
@@ -177,9 +176,31 @@ absl::StatusOr<std::vector<peer::Goal>> Goals(const Options& o,
   return goals;
 }
 
+// The DDS domain: --domain, else $ROS_DOMAIN_ID, else 0 (ROS 2's rule, written out here rather
+// than shared with the bridge, so the test does not take the bridge's naming on trust).
+absl::StatusOr<uint32_t> Domain(int configured) {
+  if (configured >= 0) return static_cast<uint32_t>(configured);
+  const char* env = std::getenv("ROS_DOMAIN_ID");
+  if (env == nullptr || *env == '\0') return 0u;
+  char* end = nullptr;
+  const long d = std::strtol(env, &end, 10);
+  if (*end != '\0' || d < 0 || d > 232) {
+    return absl::InvalidArgumentError(absl::StrCat("ROS_DOMAIN_ID '", env, "' is not 0-232"));
+  }
+  return static_cast<uint32_t>(d);
+}
+
+// ROS 2's DDS topic of 'name' in namespace 'ns' ("/" or "/a/b"): "rt" + the full name.
+absl::StatusOr<std::string> Topic(const std::string& ns, const char* name) {
+  if (ns.empty() || ns.front() != '/' || (ns.size() > 1 && ns.back() == '/') ||
+      ns.find("//") != std::string::npos) {
+    return absl::InvalidArgumentError(absl::StrCat("--namespace '", ns, "' is not /, /a or /a/b"));
+  }
+  return absl::StrCat("rt", ns == "/" ? "" : ns, "/", name);
+}
+
 absl::StatusOr<peer::FastDdsPeerOptions> PeerOptions(const Options& o) {
-  absl::StatusOr<uint32_t> domain =
-      robot_bridge::ros2::DomainId(o.domain_id, std::getenv("ROS_DOMAIN_ID"));
+  absl::StatusOr<uint32_t> domain = Domain(o.domain_id);
   if (!domain.ok()) return domain.status();
   peer::FastDdsPeerOptions p;
   p.domain = *domain;
@@ -192,9 +213,8 @@ absl::StatusOr<peer::FastDdsPeerOptions> PeerOptions(const Options& o) {
                                   {"goal_pose", &p.goal},
                                   {"cmd_vel", &p.cmd_vel},
                                   {"goal_reached", &p.goal_reached}}) {
-    absl::StatusOr<std::string> n = robot_bridge::ros2::DdsTopicName(name, o.ns);
-    if (!n.ok())
-      return absl::InvalidArgumentError(absl::StrCat("--namespace: ", n.status().message()));
+    absl::StatusOr<std::string> n = Topic(o.ns, name);
+    if (!n.ok()) return n.status();
     *out = *n;
   }
   return p;
