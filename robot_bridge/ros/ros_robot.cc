@@ -22,6 +22,7 @@
 #include "absl/strings/str_cat.h"
 #include "logging/logging.h"
 #include "robot_bridge/ros/ros_convert.h"
+#include "robot_bridge/warn_throttle.h"
 
 namespace mirage::robot_bridge {
 namespace {
@@ -29,7 +30,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr int kRecentGoals = 8;            // goals ReportGoalReached can still name
-constexpr double kWarnEvery = 5.0;         // seconds between warnings of one kind
 constexpr double kWaitSlice = 0.02;        // WaitUntil checks ros::ok() this often (seconds)
 constexpr double kMasterPollPeriod = 0.1;  // seconds between master checks in Create
 
@@ -90,19 +90,10 @@ struct RosRobot::Impl {
 
   double Now() const { return Seconds(Clock::now() - start); }
 
-  // A warning of 'kind' unless one was logged in the last kWarnEvery seconds (then counted).
+  // A warning of 'kind' unless one was logged in the last 5 s (then counted).
   void Warn(int kind, const std::string& message) {
-    const double now = Now();
     int64_t suppressed = 0;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (last_warn[kind] >= 0.0 && now - last_warn[kind] < kWarnEvery) {
-        ++suppressed_warnings[kind];
-        return;
-      }
-      last_warn[kind] = now;
-      suppressed = std::exchange(suppressed_warnings[kind], 0);
-    }
+    if (!warnings.Admit(kind, Now(), &suppressed)) return;
     logging::Warn(message,
                   {{"node", ros::this_node::getName()}, {"suppressed_since_last", suppressed}});
   }
@@ -199,6 +190,8 @@ struct RosRobot::Impl {
 
   planning::Scan scan_buffer;  // spinner thread only: converted into, then swapped in
 
+  WarnThrottle warnings{4};
+
   mutable std::mutex mutex;  // guards everything below
   std::optional<ScanReading> scan;
   std::optional<OdometryReading> odometry;
@@ -207,8 +200,6 @@ struct RosRobot::Impl {
   std::deque<std::pair<uint64_t, geometry_msgs::PoseStamped::ConstPtr>> recent_goals;
   uint64_t last_reported = 0;
   RosRobot::Stats stats;
-  double last_warn[4] = {-1.0, -1.0, -1.0, -1.0};
-  int64_t suppressed_warnings[4] = {0, 0, 0, 0};
 };
 
 absl::StatusOr<std::unique_ptr<RosRobot>> RosRobot::Create(const RosRobotOptions& options,

@@ -16,6 +16,7 @@
 #include "robot_bridge/ros2/ros2_convert.h"
 #include "robot_bridge/ros2/ros2_names.h"
 #include "robot_bridge/scan_convert.h"
+#include "robot_bridge/warn_throttle.h"
 
 namespace mirage::robot_bridge {
 namespace {
@@ -26,7 +27,6 @@ using ros2::EndpointQos;
 
 constexpr size_t kRecentGoals = 8;      // goals ReportGoalReached can still name
 constexpr size_t kRecentGoalKeys = 16;  // (writer, source time) of goals seen, to drop repeats
-constexpr double kWarnEvery = 5.0;      // seconds between warnings of one kind
 constexpr double kWaitSlice = 0.02;     // WaitUntil checks for a stop this often (seconds)
 enum WarnKind { kWarnScan, kWarnOdom, kWarnGoal, kWarnCommand, kWarnWrite, kWarnKinds };
 
@@ -98,19 +98,10 @@ struct Ros2Robot::Impl {
 
   double Now() const { return Seconds(Clock::now() - start); }
 
-  // A warning of 'kind' unless one was logged in the last kWarnEvery seconds (then counted).
+  // A warning of 'kind' unless one was logged in the last 5 s (then counted).
   void Warn(int kind, const std::string& message) {
-    const double now = Now();
     int64_t suppressed = 0;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (last_warn[kind] >= 0.0 && now - last_warn[kind] < kWarnEvery) {
-        ++suppressed_warnings[kind];
-        return;
-      }
-      last_warn[kind] = now;
-      suppressed = std::exchange(suppressed_warnings[kind], 0);
-    }
+    if (!warnings.Admit(kind, Now(), &suppressed)) return;
     logging::Warn(message, {{"domain", static_cast<int64_t>(topics.domain)},
                             {"suppressed_since_last", suppressed}});
   }
@@ -144,6 +135,8 @@ struct Ros2Robot::Impl {
 
   planning::Scan scan_buffer;  // receive thread only: converted into, then swapped in
 
+  WarnThrottle warnings{kWarnKinds};
+
   mutable std::mutex mutex;  // guards everything below
   std::optional<ScanReading> scan;
   std::optional<OdometryReading> odometry;
@@ -153,8 +146,6 @@ struct Ros2Robot::Impl {
   std::deque<std::pair<dds_instance_handle_t, dds_time_t>> recent_goal_keys;
   uint64_t last_reported = 0;
   Ros2Robot::Stats stats;
-  double last_warn[kWarnKinds] = {-1.0, -1.0, -1.0, -1.0, -1.0};
-  int64_t suppressed_warnings[kWarnKinds] = {0, 0, 0, 0, 0};
 };
 
 absl::Status Ros2Robot::Impl::CreateEndpoints() {
