@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/quote.h"
 #include "logging/logging.h"
 #include "robot_bridge/ros2/dds_participant.h"
 #include "robot_bridge/ros2/ros2_convert.h"
@@ -109,8 +110,10 @@ struct Ros2Robot::Impl {
   absl::Status FrameProblem(const char* frame) const {
     const std::string f = frame != nullptr ? frame : "";
     if (options.odom_frame.empty() || SameFrame(f, options.odom_frame)) return absl::OkStatus();
-    return absl::InvalidArgumentError(
-        absl::StrCat("frame '", f, "' is not the odometry frame '", options.odom_frame, "'"));
+    // The robot's strings are quoted and cut (a frame id may be any length on the wire).
+    return absl::InvalidArgumentError(absl::StrCat("frame ", common::QuoteForMessage(f),
+                                                   " is not the odometry frame '",
+                                                   options.odom_frame, "'"));
   }
 
   absl::Status CreateEndpoints();
