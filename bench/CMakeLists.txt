@@ -20,3 +20,9 @@ endif()
 # interceptor's overhead per RPC (server/metrics/).
 mirage_benchmark(metrics_bench metrics_bench.cc DEPS mirage::server_metrics_grpc)
 target_compile_definitions(planning_bench PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The ROS 2 backend: message conversion, a scan's arrival through DDS, a command's write.
+if(TARGET mirage::robot_bridge_ros2)
+  mirage_benchmark(ros2_bench ros2_bench.cc DEPS mirage::robot_bridge_ros2)
+  target_compile_definitions(ros2_bench PRIVATE MIRAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

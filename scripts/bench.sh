@@ -11,10 +11,11 @@ scripts/install_deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target mirage mirage-server ray_cast_bench hallucination_bench nn_bench \
   navigation_bench planning_bench metrics_bench
+cmake --build --preset release --target ros2_bench 2>/dev/null || echo "ros2_bench: not built"
 cmake --build --preset release --target physics_bench 2>/dev/null || echo "physics_bench: not built"
 lscpu | grep -E "Model name|^CPU\(s\)" || true
 for b in ray_cast_bench hallucination_bench navigation_bench planning_bench metrics_bench \
-         physics_bench; do
+         physics_bench ros2_bench; do
   [ -x "build/release/bench/$b" ] || continue
   taskset -c 0 "build/release/bench/$b" --benchmark_min_time=1 "$@"
 done
