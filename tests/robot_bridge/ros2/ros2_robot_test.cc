@@ -3,7 +3,7 @@
 // best-effort and reliable publishers, goals from a volatile writer (RViz2) and a latched one
 // published before the bridge came up (counted once), cmd_vel as Twist and TwistStamped, the
 // latched goal_reached reaching a reader that joins later, namespaces, domains kept apart, the
-// options refused. Loopback only; each test in a domain of its own (63-69, 80-85).
+// options refused. Loopback only; each test in a domain of its own (63-69, 80-85, 89).
 #include "robot_bridge/ros2/ros2_robot.h"
 
 #include <gtest/gtest.h>
@@ -150,6 +150,58 @@ TEST_F(Ros2RobotTest, ScansFromBestEffortAndReliablePublishersArriveStampedOnArr
     dds_delete(w);
   }
   EXPECT_EQ(robot->stats().dropped_scans, 0);
+}
+
+// Bad messages are dropped and counted, and leave the last good reading as it was.
+TEST_F(Ros2RobotTest, MalformedScansAndOdometryAreDroppedAndChangeNothing) {
+  std::unique_ptr<Ros2Robot> robot = MakeRobot(89);
+  ASSERT_NE(robot, nullptr);
+  Peer peer(89);
+  const dds_entity_t scans =
+      peer.Writer(&sensor_msgs_msg_dds__LaserScan__desc, "rt/scan", EndpointQos::Reliable(10));
+  const dds_entity_t odom =
+      peer.Writer(&nav_msgs_msg_dds__Odometry__desc, "rt/odom", EndpointQos::Reliable(10));
+  ASSERT_TRUE(WaitFor(
+      [&] { return ros2::MatchedCount(scans, true) > 0 && ros2::MatchedCount(odom, true) > 0; }));
+  const geometry::LidarSpec spec = geometry::LidarSpec::Ust10lx(30.0);
+  std::vector<float> good(720, 1.5f);
+  const sensor_msgs_msg_dds__LaserScan_ ok = ScanMessage(spec, good);
+  dds_write(scans, &ok);
+  ASSERT_TRUE(WaitFor([&] { return robot->stats().scans == 1; }));
+  const nav_msgs_msg_dds__Odometry_ ok_odom = OdomMessage("odom", 1.0, 2.0, 0.3);
+  dds_write(odom, &ok_odom);
+  ASSERT_TRUE(WaitFor([&] { return robot->stats().odometry == 1; }));
+  const double scan_stamp = robot->LatestScan()->stamp;
+
+  std::vector<float> bad(720, 1.5f);
+  sensor_msgs_msg_dds__LaserScan_ zero_step = ScanMessage(spec, bad);
+  zero_step.angle_increment = 0.0f;  // 720 beams in one direction
+  sensor_msgs_msg_dds__LaserScan_ nan_angle = ScanMessage(spec, bad);
+  nan_angle.angle_min = std::nanf("");
+  std::vector<float> none;
+  sensor_msgs_msg_dds__LaserScan_ empty = ScanMessage(spec, none);
+  // One at a time: the sensor readers keep only the newest sample (depth 1).
+  int64_t dropped = 0;
+  for (const auto* m : {&zero_step, &nan_angle, &empty}) {
+    dds_write(scans, m);
+    ASSERT_TRUE(WaitFor([&] { return robot->stats().dropped_scans == dropped + 1; }));
+    ++dropped;
+  }
+  nav_msgs_msg_dds__Odometry_ nan_odom = OdomMessage("odom", 1.0, 2.0, 0.3);
+  nan_odom.pose.pose.position.x = std::nan("");
+  nav_msgs_msg_dds__Odometry_ zero_quaternion = OdomMessage("odom", 1.0, 2.0, 0.3);
+  zero_quaternion.pose.pose.orientation = {};
+  dropped = 0;
+  for (const auto* m : {&nan_odom, &zero_quaternion}) {
+    dds_write(odom, m);
+    ASSERT_TRUE(WaitFor([&] { return robot->stats().dropped_odometry == dropped + 1; }));
+    ++dropped;
+  }
+  EXPECT_EQ(robot->stats().scans, 1);
+  EXPECT_EQ(robot->stats().odometry, 1);
+  EXPECT_EQ(robot->LatestScan()->stamp, scan_stamp);
+  EXPECT_EQ(robot->LatestScan()->scan.ranges, good);
+  EXPECT_EQ(robot->LatestOdometry()->pose.x, 1.0);
 }
 
 TEST_F(Ros2RobotTest, OdometryInTheOdometryFrameIsTakenAndOtherFramesAreRefused) {
