@@ -242,6 +242,8 @@ target_compile_definitions(simulated_network_end_to_end_test
 add_dependencies(simulated_network_end_to_end_test mirage-server)
 mirage_test(sim_robot_test robot_bridge/sim_robot_test.cc DEPS mirage::robot_bridge_sim mirage::dwa)
 mirage_test(warn_throttle_test robot_bridge/warn_throttle_test.cc DEPS Threads::Threads)
+mirage_test(readings_inbox_test robot_bridge/readings_inbox_test.cc
+            DEPS mirage::planner_api Threads::Threads)
 
 # The robot bridge, ROS 2 on DDS (built when robot_bridge/ros2 is: MIRAGE_WITH_ROS2): ROS 2's
 # names, and the bytes Cyclone DDS puts on the wire against a hand-written XCDR1 encoding, on

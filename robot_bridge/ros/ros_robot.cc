@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <mutex>
 #include <thread>
 #include <utility>
@@ -29,7 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr int kRecentGoals = 8;            // goals ReportGoalReached can still name
 constexpr double kWaitSlice = 0.02;        // WaitUntil checks ros::ok() this often (seconds)
 constexpr double kMasterPollPeriod = 0.1;  // seconds between master checks in Create
 
@@ -106,18 +104,11 @@ struct RosRobot::Impl {
     const double now = Now();
     absl::Status s = ScanFromMessage(*msg, options.laser_mount, &scan_buffer);
     if (!s.ok()) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        ++stats.dropped_scans;
-      }
+      inbox.Count(&BackendStats::dropped_scans);
       Warn(0, absl::StrCat("ros: dropped a LaserScan on ", scan_sub.getTopic(), ": ", s.message()));
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex);
-    if (!scan) scan.emplace();
-    scan->stamp = now;
-    std::swap(scan->scan, scan_buffer);
-    ++stats.scans;
+    inbox.PutScan(now, &scan_buffer);
   }
 
   void OnOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -130,16 +121,11 @@ struct RosRobot::Impl {
                                                                    "' is not the odometry frame '",
                                                                    options.odom_frame, "'"));
     if (!s.ok()) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        ++stats.dropped_odometry;
-      }
+      inbox.Count(&BackendStats::dropped_odometry);
       Warn(1, absl::StrCat("ros: dropped an Odometry on ", odom_sub.getTopic(), ": ", s.message()));
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex);
-    odometry = OdometryReading{now, pose, velocity};
-    ++stats.odometry;
+    inbox.PutOdometry(OdometryReading{now, pose, velocity});
   }
 
   void OnGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
@@ -152,22 +138,11 @@ struct RosRobot::Impl {
       problem = "non-finite position";
     }
     if (!problem.empty()) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        ++stats.dropped_goals;
-      }
+      inbox.Count(&BackendStats::dropped_goals);
       Warn(2, absl::StrCat("ros: refused a goal on ", goal_sub.getTopic(), ": ", problem));
       return;
     }
-    uint64_t sequence = 0;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      sequence = ++goal_sequence;
-      goal = GoalReading{sequence, {p.x, p.y}};
-      recent_goals.emplace_back(sequence, msg);
-      if (recent_goals.size() > kRecentGoals) recent_goals.pop_front();
-      ++stats.goals;
-    }
+    const uint64_t sequence = inbox.PutGoal({p.x, p.y}, msg);
     logging::Info("ros: new goal", {{"sequence", sequence}, {"x", p.x}, {"y", p.y}});
   }
 
@@ -192,14 +167,7 @@ struct RosRobot::Impl {
 
   WarnThrottle warnings{4};
 
-  mutable std::mutex mutex;  // guards everything below
-  std::optional<ScanReading> scan;
-  std::optional<OdometryReading> odometry;
-  std::optional<GoalReading> goal;
-  uint64_t goal_sequence = 0;
-  std::deque<std::pair<uint64_t, geometry_msgs::PoseStamped::ConstPtr>> recent_goals;
-  uint64_t last_reported = 0;
-  RosRobot::Stats stats;
+  ReadingsInbox<geometry_msgs::PoseStamped::ConstPtr> inbox;
 };
 
 absl::StatusOr<std::unique_ptr<RosRobot>> RosRobot::Create(const RosRobotOptions& options,
@@ -309,20 +277,11 @@ absl::Status RosRobot::WaitUntil(double t) {
   }
 }
 
-std::optional<ScanReading> RosRobot::LatestScan() {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->scan;
-}
+std::optional<ScanReading> RosRobot::LatestScan() { return impl_->inbox.LatestScan(); }
 
-std::optional<OdometryReading> RosRobot::LatestOdometry() {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->odometry;
-}
+std::optional<OdometryReading> RosRobot::LatestOdometry() { return impl_->inbox.LatestOdometry(); }
 
-std::optional<GoalReading> RosRobot::LatestGoal() {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->goal;
-}
+std::optional<GoalReading> RosRobot::LatestGoal() { return impl_->inbox.LatestGoal(); }
 
 void RosRobot::SendCommand(const robot::Twist& cmd) {
   robot::Twist sent = cmd;
@@ -331,35 +290,26 @@ void RosRobot::SendCommand(const robot::Twist& cmd) {
     sent = {};
   }
   impl_->Publish(sent);
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  ++impl_->stats.commands;
+  impl_->inbox.Count(&BackendStats::commands);
 }
 
 void RosRobot::ReportGoalReached(uint64_t sequence) {
   geometry_msgs::PoseStamped::ConstPtr msg;
-  {
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    if (sequence <= impl_->last_reported) return;  // reported already (or an older goal)
-    for (const auto& [seq, goal] : impl_->recent_goals) {
-      if (seq == sequence) msg = goal;
-    }
-    if (msg) {
-      impl_->last_reported = sequence;
-      ++impl_->stats.goals_reported;
-    }
-  }
-  if (!msg) {
-    logging::Warn("ros: goal reached is not one of the recent goals; not published",
-                  {{"sequence", sequence}});
-    return;
+  using Report = ReadingsInbox<geometry_msgs::PoseStamped::ConstPtr>::Report;
+  switch (impl_->inbox.GoalToReport(sequence, &msg)) {
+    case Report::kAlready:
+      return;
+    case Report::kUnknown:
+      logging::Warn("ros: goal reached is not one of the recent goals; not published",
+                    {{"sequence", sequence}});
+      return;
+    case Report::kPublish:
+      break;
   }
   impl_->reached_pub.publish(*msg);
   logging::Info("ros: goal reached", {{"sequence", sequence}});
 }
 
-RosRobot::Stats RosRobot::stats() const {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->stats;
-}
+RosRobot::Stats RosRobot::stats() const { return impl_->inbox.stats(); }
 
 }  // namespace mirage::robot_bridge

@@ -14,6 +14,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "core/geometry/pose.h"
+#include "robot_bridge/readings_inbox.h"
 #include "robot_bridge/robot_backend.h"
 
 namespace mirage::robot_bridge {
@@ -106,16 +107,7 @@ class RosRobot : public RobotBackend {
   void ReportGoalReached(uint64_t sequence) override;
 
   // What arrived and what was dropped, for logs and tests.
-  struct Stats {
-    int64_t scans = 0;
-    int64_t odometry = 0;
-    int64_t goals = 0;
-    int64_t dropped_scans = 0;
-    int64_t dropped_odometry = 0;
-    int64_t dropped_goals = 0;
-    int64_t commands = 0;
-    int64_t goals_reported = 0;
-  };
+  using Stats = BackendStats;
   Stats stats() const;
 
  private:

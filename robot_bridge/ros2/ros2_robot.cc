@@ -6,13 +6,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <deque>
-#include <mutex>
 #include <thread>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "core/common/quote.h"
 #include "logging/logging.h"
+#include "robot_bridge/readings_inbox.h"
 #include "robot_bridge/ros2/dds_participant.h"
 #include "robot_bridge/ros2/ros2_convert.h"
 #include "robot_bridge/ros2/ros2_names.h"
@@ -26,7 +26,6 @@ using Clock = std::chrono::steady_clock;
 using ros2::DdsParticipant;
 using ros2::EndpointQos;
 
-constexpr size_t kRecentGoals = 8;      // goals ReportGoalReached can still name
 constexpr size_t kRecentGoalKeys = 16;  // (writer, source time) of goals seen, to drop repeats
 constexpr double kWaitSlice = 0.02;     // WaitUntil checks for a stop this often (seconds)
 enum WarnKind { kWarnScan, kWarnOdom, kWarnGoal, kWarnCommand, kWarnWrite, kWarnKinds };
@@ -35,7 +34,6 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 // A goal as it came, kept to be published back on goal_reached.
 struct StoredGoal {
-  uint64_t sequence = 0;
   builtin_interfaces_msg_dds__Time_ stamp{};
   std::string frame;
   geometry_msgs_msg_dds__Pose_ pose{};
@@ -140,15 +138,10 @@ struct Ros2Robot::Impl {
 
   WarnThrottle warnings{kWarnKinds};
 
-  mutable std::mutex mutex;  // guards everything below
-  std::optional<ScanReading> scan;
-  std::optional<OdometryReading> odometry;
-  std::optional<GoalReading> goal;
-  uint64_t goal_sequence = 0;
-  std::deque<StoredGoal> recent_goals;
+  // Receive thread only: (writer, source time) of the goals seen, to drop repeats.
   std::deque<std::pair<dds_instance_handle_t, dds_time_t>> recent_goal_keys;
-  uint64_t last_reported = 0;
-  Ros2Robot::Stats stats;
+
+  ReadingsInbox<StoredGoal> inbox;
 };
 
 absl::Status Ros2Robot::Impl::CreateEndpoints() {
@@ -235,18 +228,11 @@ void Ros2Robot::Impl::OnScan(const sensor_msgs_msg_dds__LaserScan_& msg) {
   const double now = Now();
   absl::Status s = ros2::ScanFromMessage(msg, options.laser_mount, &scan_buffer);
   if (!s.ok()) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++stats.dropped_scans;
-    }
+    inbox.Count(&BackendStats::dropped_scans);
     Warn(kWarnScan, absl::StrCat("ros2: dropped a LaserScan on ", topics.scan, ": ", s.message()));
     return;
   }
-  std::lock_guard<std::mutex> lock(mutex);
-  if (!scan) scan.emplace();
-  scan->stamp = now;
-  std::swap(scan->scan, scan_buffer);
-  ++stats.scans;
+  inbox.PutScan(now, &scan_buffer);
 }
 
 void Ros2Robot::Impl::OnOdometry(const nav_msgs_msg_dds__Odometry_& msg) {
@@ -256,59 +242,39 @@ void Ros2Robot::Impl::OnOdometry(const nav_msgs_msg_dds__Odometry_& msg) {
   absl::Status s = FrameProblem(msg.header.frame_id);
   if (s.ok()) s = ros2::OdometryFromMessage(msg, &pose, &velocity);
   if (!s.ok()) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++stats.dropped_odometry;
-    }
+    inbox.Count(&BackendStats::dropped_odometry);
     Warn(kWarnOdom, absl::StrCat("ros2: dropped an Odometry on ", topics.odom, ": ", s.message()));
     return;
   }
-  std::lock_guard<std::mutex> lock(mutex);
-  odometry = OdometryReading{now, pose, velocity};
-  ++stats.odometry;
+  inbox.PutOdometry(OdometryReading{now, pose, velocity});
 }
 
 void Ros2Robot::Impl::OnGoal(const geometry_msgs_msg_dds__PoseStamped_& msg,
                              const dds_sample_info_t& info) {
   const geometry_msgs_msg_dds__Point_& p = msg.pose.position;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    // A goal reaches every reader its writer matches: the same writer and source time is the
-    // same sample, taken (or refused) once.
-    const std::pair<dds_instance_handle_t, dds_time_t> key{info.publication_handle,
-                                                           info.source_timestamp};
-    if (std::find(recent_goal_keys.begin(), recent_goal_keys.end(), key) !=
-        recent_goal_keys.end()) {
-      ++stats.duplicate_goals;
-      return;
-    }
-    recent_goal_keys.push_back(key);
-    if (recent_goal_keys.size() > kRecentGoalKeys) recent_goal_keys.pop_front();
+  // A goal reaches every reader its writer matches: the same writer and source time is the
+  // same sample, taken (or refused) once.
+  const std::pair<dds_instance_handle_t, dds_time_t> key{info.publication_handle,
+                                                         info.source_timestamp};
+  if (std::find(recent_goal_keys.begin(), recent_goal_keys.end(), key) != recent_goal_keys.end()) {
+    inbox.Count(&BackendStats::duplicate_goals);
+    return;
   }
+  recent_goal_keys.push_back(key);
+  if (recent_goal_keys.size() > kRecentGoalKeys) recent_goal_keys.pop_front();
   absl::Status s = FrameProblem(msg.header.frame_id);
   if (s.ok() && (!std::isfinite(p.x) || !std::isfinite(p.y))) {
     s = absl::InvalidArgumentError("non-finite position");
   }
   if (!s.ok()) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++stats.dropped_goals;
-    }
+    inbox.Count(&BackendStats::dropped_goals);
     Warn(kWarnGoal, absl::StrCat("ros2: refused a goal on ", topics.goal, ": ", s.message(),
                                  " (goals must be given in the odometry frame)"));
     return;
   }
-  uint64_t sequence = 0;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    sequence = ++goal_sequence;
-    goal = GoalReading{sequence, {p.x, p.y}};
-    recent_goals.push_back(StoredGoal{sequence, msg.header.stamp,
-                                      msg.header.frame_id != nullptr ? msg.header.frame_id : "",
-                                      msg.pose});
-    if (recent_goals.size() > kRecentGoals) recent_goals.pop_front();
-    ++stats.goals;
-  }
+  const uint64_t sequence = inbox.PutGoal(
+      {p.x, p.y}, StoredGoal{msg.header.stamp,
+                             msg.header.frame_id != nullptr ? msg.header.frame_id : "", msg.pose});
   logging::Info("ros2: new goal", {{"sequence", sequence}, {"x", p.x}, {"y", p.y}});
 }
 
@@ -381,20 +347,11 @@ absl::Status Ros2Robot::WaitUntil(double t) {
 
 void Ros2Robot::RequestStop() { impl_->stop_requested = true; }
 
-std::optional<ScanReading> Ros2Robot::LatestScan() {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->scan;
-}
+std::optional<ScanReading> Ros2Robot::LatestScan() { return impl_->inbox.LatestScan(); }
 
-std::optional<OdometryReading> Ros2Robot::LatestOdometry() {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->odometry;
-}
+std::optional<OdometryReading> Ros2Robot::LatestOdometry() { return impl_->inbox.LatestOdometry(); }
 
-std::optional<GoalReading> Ros2Robot::LatestGoal() {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->goal;
-}
+std::optional<GoalReading> Ros2Robot::LatestGoal() { return impl_->inbox.LatestGoal(); }
 
 void Ros2Robot::SendCommand(const robot::Twist& cmd) {
   robot::Twist sent = cmd;
@@ -404,32 +361,26 @@ void Ros2Robot::SendCommand(const robot::Twist& cmd) {
     sent = {};
   }
   impl_->Publish(sent);
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  ++impl_->stats.commands;
+  impl_->inbox.Count(&BackendStats::commands);
 }
 
 void Ros2Robot::ReportGoalReached(uint64_t sequence) {
-  std::optional<StoredGoal> found;
-  {
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    if (sequence <= impl_->last_reported) return;  // reported already (or an older goal)
-    for (const StoredGoal& g : impl_->recent_goals) {
-      if (g.sequence == sequence) found = g;
-    }
-    if (found) {
-      impl_->last_reported = sequence;
-      ++impl_->stats.goals_reported;
-    }
-  }
-  if (!found) {
-    logging::Warn("ros2: goal reached is not one of the recent goals; not published",
-                  {{"sequence", sequence}});
-    return;
+  StoredGoal found;
+  using Report = ReadingsInbox<StoredGoal>::Report;
+  switch (impl_->inbox.GoalToReport(sequence, &found)) {
+    case Report::kAlready:
+      return;
+    case Report::kUnknown:
+      logging::Warn("ros2: goal reached is not one of the recent goals; not published",
+                    {{"sequence", sequence}});
+      return;
+    case Report::kPublish:
+      break;
   }
   geometry_msgs_msg_dds__PoseStamped_ msg{};
-  msg.header.stamp = found->stamp;
-  msg.header.frame_id = const_cast<char*>(found->frame.c_str());
-  msg.pose = found->pose;
+  msg.header.stamp = found.stamp;
+  msg.header.frame_id = const_cast<char*>(found.frame.c_str());
+  msg.pose = found.pose;
   if (dds_return_t rc = dds_write(impl_->reached_writer, &msg); rc < 0) {
     impl_->Warn(kWarnWrite, absl::StrCat("ros2: writing ", impl_->topics.goal_reached,
                                          " failed: ", dds_strretcode(rc)));
@@ -440,9 +391,6 @@ void Ros2Robot::ReportGoalReached(uint64_t sequence) {
 
 const Ros2Robot::Topics& Ros2Robot::topics() const { return impl_->topics; }
 
-Ros2Robot::Stats Ros2Robot::stats() const {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->stats;
-}
+Ros2Robot::Stats Ros2Robot::stats() const { return impl_->inbox.stats(); }
 
 }  // namespace mirage::robot_bridge
