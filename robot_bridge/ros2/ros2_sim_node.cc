@@ -27,21 +27,24 @@ Ros2SimNode::Ros2SimNode(const Ros2SimOptions& options, uint32_t domain,
 Ros2SimNode::~Ros2SimNode() = default;
 
 absl::StatusOr<std::unique_ptr<Ros2SimNode>> Ros2SimNode::Create(const Ros2SimOptions& options) {
+  // The names and the domain first: cheap, and no world is loaded for a bad flag.
   absl::StatusOr<uint32_t> domain = ros2::DomainId(options.domain_id, std::getenv("ROS_DOMAIN_ID"));
   if (!domain.ok()) return domain.status();
-  std::unique_ptr<Ros2SimNode> node;
-  absl::StatusOr<std::unique_ptr<RealtimeSimLoop>> loop = RealtimeSimLoop::Create(options.sim);
-  if (!loop.ok()) return loop.status();
-  node.reset(new Ros2SimNode(options, *domain, *std::move(loop)));
-  for (const auto& [name, out] : {std::pair<const char*, std::string*>{"scan", &node->names_.scan},
-                                  {"odom", &node->names_.odom},
-                                  {"cmd_vel", &node->names_.cmd_vel},
-                                  {"goal_pose", &node->names_.goal}}) {
+  Names names;
+  for (const auto& [name, out] : {std::pair<const char*, std::string*>{"scan", &names.scan},
+                                  {"odom", &names.odom},
+                                  {"cmd_vel", &names.cmd_vel},
+                                  {"goal_pose", &names.goal}}) {
     absl::StatusOr<std::string> n = ros2::DdsTopicName(name, options.ns);
-    if (!n.ok())
+    if (!n.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("--namespace: ", n.status().message()));
+    }
     *out = *n;
   }
+  absl::StatusOr<std::unique_ptr<RealtimeSimLoop>> loop = RealtimeSimLoop::Create(options.sim);
+  if (!loop.ok()) return loop.status();
+  std::unique_ptr<Ros2SimNode> node(new Ros2SimNode(options, *domain, *std::move(loop)));
+  node->names_ = std::move(names);
   return node;
 }
 
