@@ -65,6 +65,20 @@ class DdsParticipant {
   uint32_t domain_ = 0;
 };
 
+// Takes every sample 'reader' holds, calling on_msg(const Msg&, const dds_sample_info_t&) for
+// each with data (loaned: valid only during the call; disposals are skipped).
+template <typename Msg, typename F>
+void TakeEach(dds_entity_t reader, F&& on_msg) {
+  while (true) {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    const dds_return_t n = dds_take(reader, samples, info, 1, 1);
+    if (n <= 0) return;
+    if (info[0].valid_data) on_msg(*static_cast<const Msg*>(samples[0]), info[0]);
+    dds_return_loan(reader, samples, n);
+  }
+}
+
 // The number of endpoints matched with 'reader_or_writer' now (0 on error).
 int MatchedCount(dds_entity_t reader_or_writer, bool is_writer);
 

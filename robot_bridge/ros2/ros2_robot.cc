@@ -39,20 +39,6 @@ struct StoredGoal {
   geometry_msgs_msg_dds__Pose_ pose{};
 };
 
-// Takes every sample 'reader' holds, calling on_msg for each with data (loaned: valid only
-// during the call).
-template <typename Msg, typename F>
-void Drain(dds_entity_t reader, F&& on_msg) {
-  while (true) {
-    void* samples[1] = {nullptr};
-    dds_sample_info_t info[1];
-    const dds_return_t n = dds_take(reader, samples, info, 1, 1);
-    if (n <= 0) return;
-    if (info[0].valid_data) on_msg(*static_cast<const Msg*>(samples[0]), info[0]);
-    dds_return_loan(reader, samples, n);
-  }
-}
-
 }  // namespace
 
 absl::Status Ros2RobotOptions::Validate() const {
@@ -213,12 +199,12 @@ void Ros2Robot::Impl::ReceiveLoop() {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       continue;
     }
-    Drain<sensor_msgs_msg_dds__LaserScan_>(
+    ros2::TakeEach<sensor_msgs_msg_dds__LaserScan_>(
         scan_reader, [this](const auto& m, const dds_sample_info_t&) { OnScan(m); });
-    Drain<nav_msgs_msg_dds__Odometry_>(
+    ros2::TakeEach<nav_msgs_msg_dds__Odometry_>(
         odom_reader, [this](const auto& m, const dds_sample_info_t&) { OnOdometry(m); });
     for (dds_entity_t reader : goal_readers) {
-      Drain<geometry_msgs_msg_dds__PoseStamped_>(
+      ros2::TakeEach<geometry_msgs_msg_dds__PoseStamped_>(
           reader, [this](const auto& m, const dds_sample_info_t& si) { OnGoal(m, si); });
     }
   }

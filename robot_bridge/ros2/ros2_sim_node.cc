@@ -111,19 +111,15 @@ absl::Status Ros2SimNode::Start() {
 }
 
 void Ros2SimNode::TakeCommands() {
-  while (true) {
-    void* samples[1] = {nullptr};
-    dds_sample_info_t info[1];
-    const dds_return_t n = dds_take(cmd_reader_, samples, info, 1, 1);
-    if (n <= 0) return;
-    if (info[0].valid_data) {
-      const geometry_msgs_msg_dds__Twist_& t =
-          options_.cmd_vel_stamped
-              ? static_cast<const geometry_msgs_msg_dds__TwistStamped_*>(samples[0])->twist
-              : *static_cast<const geometry_msgs_msg_dds__Twist_*>(samples[0]);
-      loop_->OnCommand({t.linear.x, t.angular.z});
-    }
-    dds_return_loan(cmd_reader_, samples, n);
+  const auto take = [this](const geometry_msgs_msg_dds__Twist_& t) {
+    loop_->OnCommand({t.linear.x, t.angular.z});
+  };
+  if (options_.cmd_vel_stamped) {
+    ros2::TakeEach<geometry_msgs_msg_dds__TwistStamped_>(
+        cmd_reader_, [&take](const auto& m, const dds_sample_info_t&) { take(m.twist); });
+  } else {
+    ros2::TakeEach<geometry_msgs_msg_dds__Twist_>(
+        cmd_reader_, [&take](const auto& m, const dds_sample_info_t&) { take(m); });
   }
 }
 
